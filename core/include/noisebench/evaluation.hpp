@@ -1,0 +1,77 @@
+/// @file evaluation.hpp
+/// The host's Objective: problem + noise stack + budget + counters.
+///
+/// Implemented in core; created by the runner for each run and handed to the
+/// optimizer. `evaluate` evaluates at most what is left of the budget, checks
+/// every value the problem and the noise models return (NaN or infinity fails
+/// the run with a message naming the culprit), and turns any failure into
+/// EvalStatus::failed with the message kept for the run record.
+#pragma once
+
+#include <noisebench/noise.hpp>
+#include <noisebench/objective.hpp>
+#include <noisebench/problem.hpp>
+#include <noisebench/rng.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace noisebench {
+
+/// Noise models applied in order. Empty: noise-free.
+class NoiseStack {
+ public:
+  NoiseStack() = default;
+  /// Adds a layer, bound to `info`; `label` names it in messages.
+  void push(std::unique_ptr<NoiseModel> model, std::string label, const ProblemInfo& info);
+  bool empty() const noexcept { return layers_.empty(); }
+  std::size_t size() const noexcept { return layers_.size(); }
+  /// Applies every layer in order to `values`. Throws EvaluationError.
+  void apply(const CandidatesRef& x, ValuesRef values, Rng& rng);
+
+ private:
+  struct Layer {
+    std::unique_ptr<NoiseModel> model;
+    std::string label;
+  };
+  std::vector<Layer> layers_;
+};
+
+/// The Objective the runner hands an optimizer.
+class BudgetedObjective final : public Objective {
+ public:
+  /// `problem` and `noise` must outlive the objective. `problem_rng` feeds an
+  /// intrinsically stochastic problem, `noise_rng` the noise stack.
+  BudgetedObjective(Problem& problem, const ProblemInfo& info, NoiseStack& noise, std::int64_t budget,
+                    Rng& problem_rng, Rng& noise_rng);
+
+  const ProblemInfo& info() const noexcept override { return info_; }
+  std::int64_t budget() const noexcept override { return budget_; }
+  std::int64_t used() const noexcept override { return used_; }
+  bool stopped() const noexcept override { return failed_ || used_ >= budget_; }
+  EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept override;
+
+  /// True when an evaluation failed; `failure()` says why.
+  bool failed() const noexcept { return failed_; }
+  const std::string& failure() const noexcept { return failure_; }
+  /// Number of evaluate() calls (batches).
+  std::int64_t batches() const noexcept { return batches_; }
+
+ private:
+  Problem& problem_;
+  ProblemInfo info_;
+  NoiseStack& noise_;
+  std::int64_t budget_;
+  std::int64_t used_ = 0;
+  std::int64_t batches_ = 0;
+  Rng& problem_rng_;
+  Rng& noise_rng_;
+  bool failed_ = false;
+  std::string failure_;
+};
+
+/// Throws EvaluationError naming `who` when any value is NaN or infinite.
+void check_finite(const ConstValuesRef& values, const std::string& who);
+
+}  // namespace noisebench

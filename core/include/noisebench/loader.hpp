@@ -1,0 +1,117 @@
+/// @file loader.hpp
+/// Finding, loading and instantiating plugin components (host side).
+///
+/// The Registry loads plugin libraries with Boost.DLL, checks each
+/// descriptor (ABI version first, then struct size and toolchain) before
+/// calling anything else in the library, and indexes the components by
+/// name. Creating a component returns the author-facing interface (Problem,
+/// NoiseModel, Optimizer) implemented by a host wrapper around the plugin's
+/// port: it rethrows a port's failure as EvaluationError and keeps the
+/// library loaded for as long as the object lives.
+///
+/// Search path, in order: `--plugin-dir` directories, the directories of
+/// NOISEBENCH_PLUGIN_PATH (colon-separated), then `<exe>/../lib/noisebench/plugins`
+/// (build tree and install prefix alike). Two components of the same name
+/// are an error naming both files.
+///
+/// Example:
+///   noisebench::Registry reg;
+///   reg.load_search_path({});
+///   auto sphere = reg.create_problem("sphere", {{"dimension", 10}});
+#pragma once
+
+#include <noisebench/noise.hpp>
+#include <noisebench/optimizer.hpp>
+#include <noisebench/params.hpp>
+#include <noisebench/ports.hpp>
+#include <noisebench/problem.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace noisebench {
+
+class LoadedLibrary;  // a Boost.DLL library and its checked descriptor
+
+/// A component as the registry knows it (no instance).
+struct ComponentInfo {
+  ComponentKind kind = ComponentKind::problem;
+  std::string name;
+  std::string version;
+  std::string description;
+  Schema schema;
+  std::filesystem::path library;            ///< file it came from
+  std::string library_sdk_version;          ///< SDK the library was built with
+  std::shared_ptr<LoadedLibrary> handle;    ///< keeps the library loaded
+  const noisebench_component* raw = nullptr;
+};
+
+/// The toolchain tag of the host build (compare NOISEBENCH_TOOLCHAIN in plugin.hpp).
+const char* host_toolchain() noexcept;
+
+/// The components of every loaded plugin library, by name.
+class Registry {
+ public:
+  Registry();
+  ~Registry();
+  Registry(const Registry&) = delete;
+  Registry& operator=(const Registry&) = delete;
+
+  /// Directories to search: `extra` first, then NOISEBENCH_PLUGIN_PATH, then
+  /// the directory next to the running executable (../lib/noisebench/plugins).
+  static std::vector<std::filesystem::path> search_path(const std::vector<std::filesystem::path>& extra);
+
+  /// Loads every plugin library (*.so) of every directory of search_path(extra).
+  /// A directory that does not exist is skipped; a library that fails to load
+  /// is an error (PluginLoadError / AbiMismatchError naming the file).
+  void load_search_path(const std::vector<std::filesystem::path>& extra);
+
+  /// Loads every *.so in one directory (sorted by name).
+  void load_directory(const std::filesystem::path& dir);
+
+  /// Loads one library. Throws PluginLoadError (no such file, not a plugin,
+  /// descriptor error, duplicate name) or AbiMismatchError.
+  void load_library(const std::filesystem::path& file);
+
+  /// The component of that name, or null.
+  const ComponentInfo* find(std::string_view name) const noexcept;
+
+  /// The component of that name and kind; throws ConfigError with "did you
+  /// mean" naming the closest component of that kind.
+  const ComponentInfo& get(std::string_view name, ComponentKind kind) const;
+
+  /// Every component (of one kind, if given), sorted by kind then name.
+  std::vector<const ComponentInfo*> components(std::optional<ComponentKind> kind = std::nullopt) const;
+
+  /// Names of every component of a kind.
+  std::vector<std::string> names(ComponentKind kind) const;
+
+  /// The libraries loaded so far.
+  std::vector<std::filesystem::path> libraries() const;
+
+  /// Instantiates a component with parameters already resolved against its
+  /// schema (Schema::resolve). Throws ConfigError with the plugin's message
+  /// when its factory refuses the parameters.
+  std::unique_ptr<Problem> create_problem(std::string_view name, const nlohmann::json& params) const;
+  std::unique_ptr<NoiseModel> create_noise(std::string_view name, const nlohmann::json& params) const;
+  std::unique_ptr<Optimizer> create_optimizer(std::string_view name, const nlohmann::json& params) const;
+
+  /// Resolves `given` against the component's schema then instantiates it.
+  std::unique_ptr<Problem> make_problem(std::string_view name, const nlohmann::json& given = nullptr) const;
+  std::unique_ptr<NoiseModel> make_noise(std::string_view name, const nlohmann::json& given = nullptr) const;
+  std::unique_ptr<Optimizer> make_optimizer(std::string_view name, const nlohmann::json& given = nullptr) const;
+
+ private:
+  void* create_port(const ComponentInfo& info, const nlohmann::json& params) const;
+  std::map<std::string, ComponentInfo, std::less<>> components_;
+  std::vector<std::filesystem::path> libraries_;
+};
+
+}  // namespace noisebench

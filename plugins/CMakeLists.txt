@@ -1,0 +1,10 @@
+# Every folder plugins/<kind>/<name>/ with a CMakeLists.txt is one plugin library.
+foreach(kind optimizers problems noise)
+  file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*")
+  list(SORT _dirs)
+  foreach(dir IN LISTS _dirs)
+    if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+      add_subdirectory("${dir}")
+    endif()
+  endforeach()
+endforeach()
