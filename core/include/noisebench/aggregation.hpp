@@ -62,6 +62,7 @@ class Aggregation {
 
  private:
   Aggregation(Kind kind, double exponent) : kind_(kind), exponent_(exponent) {}
+  static std::string did_you_mean_hint(const std::string& s);
   Kind kind_ = Kind::mean;
   double exponent_ = 1.0;
 };

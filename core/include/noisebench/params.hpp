@@ -89,6 +89,12 @@ class Schema {
   nlohmann::json resolve(const nlohmann::json& given, const std::string& subject,
                          const std::string& pointer, const std::string& file) const;
 
+  /// Checks one value of parameter `name` (at JSON pointer `at`) and returns
+  /// it normalised (an integral float becomes an integer). Throws
+  /// ParameterError like `resolve`, with "did you mean" for unknown names.
+  nlohmann::json check(const std::string& name, const nlohmann::json& value, const std::string& subject,
+                       const std::string& at, const std::string& file) const;
+
  private:
   std::vector<Param> params_;
 };

@@ -1,0 +1,28 @@
+# The SDK: headers for plugin authors and the host library (loader, matrix,
+# objective, assessment, results). Plugins and the runner link it.
+add_library(noisebench_core SHARED
+  src/aggregation.cpp
+  src/assessment.cpp
+  src/evaluation.cpp
+  src/execute.cpp
+  src/loader.cpp
+  src/matrix.cpp
+  src/params.cpp
+  src/results.cpp
+  src/suggest.cpp
+  src/types.cpp)
+add_library(noisebench::core ALIAS noisebench_core)
+add_library(noisebench::sdk ALIAS noisebench_core)
+target_include_directories(noisebench_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PCG_INCLUDE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(noisebench_core PUBLIC cxx_std_20)
+target_link_libraries(noisebench_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
+  PRIVATE fmt::fmt Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads)
+set_target_properties(noisebench_core PROPERTIES
+  OUTPUT_NAME noisebench
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME sdk)

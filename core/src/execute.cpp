@@ -1,0 +1,113 @@
+#include <noisebench/assessment.hpp>
+#include <noisebench/error.hpp>
+#include <noisebench/evaluation.hpp>
+#include <noisebench/execute.hpp>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace noisebench {
+
+namespace {
+
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string(); }
+
+/// Turns iteration reports into the run's trace, with the recommendation's
+/// noise-free value where the problem has one.
+class TraceObserver final : public Observer {
+ public:
+  TraceObserver(Problem& problem, const ProblemInfo& info) : problem_(problem), info_(info), f_(1) {
+    csv_ = "iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
+  }
+
+  void on_iteration(const IterationReport& r) noexcept override {
+    double truth = std::numeric_limits<double>::quiet_NaN();
+    if (info_.has_true_value && r.recommendation.size() == info_.dimension) {
+      try {
+        problem_.evaluate_true(r.recommendation, f_);
+        truth = f_[0];
+      } catch (const std::exception& e) {
+        if (error_.empty()) error_ = e.what();
+      }
+    }
+    try {
+      csv_ += fmt::format("{},{},{},{},{},{}\n", r.iteration, r.evaluations, csv_number(truth),
+                          csv_number(r.believed), csv_number(r.population_mean), csv_number(r.positions_mean));
+    } catch (...) {
+      // Out of memory while tracing: the run itself goes on.
+    }
+  }
+
+  std::string take() { return std::move(csv_); }
+  const std::string& error() const noexcept { return error_; }
+
+ private:
+  Problem& problem_;
+  const ProblemInfo& info_;
+  Eigen::VectorXd f_;
+  std::string csv_;
+  std::string error_;
+};
+
+}  // namespace
+
+RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Registry& registry) {
+  RunOutput out;
+  RunRecord& rec = out.record;
+  rec.cell = cell.index;
+  rec.problem = cell.problem.label;
+  rec.noise = cell.noise.label;
+  rec.optimizer = cell.optimizer.label;
+  rec.run = run;
+  rec.seed = matrix.seed_of(cell, run);
+  rec.budget = cell.budget;
+  rec.value = std::numeric_limits<double>::quiet_NaN();
+  rec.believed = std::numeric_limits<double>::quiet_NaN();
+
+  Rng init(stream_seed(rec.seed, Purpose::initialisation));
+  Rng algorithm(stream_seed(rec.seed, Purpose::algorithm));
+  Rng problem_rng(stream_seed(rec.seed, Purpose::problem));
+  Rng noise_rng(stream_seed(rec.seed, Purpose::noise));
+  Rng assessment_rng(stream_seed(rec.seed, Purpose::assessment));
+
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    auto problem = registry.create_problem(cell.problem.plugin, cell.problem.params);
+    const ProblemInfo info = problem->info();
+    NoiseStack noise;
+    for (const auto& layer : cell.noise.layers) {
+      noise.push(registry.create_noise(layer.plugin, layer.params), layer.label, info);
+    }
+    auto optimizer = registry.create_optimizer(cell.optimizer.plugin, cell.optimizer.params);
+    BudgetedObjective objective(*problem, info, noise, cell.budget, problem_rng, noise_rng);
+    TraceObserver trace(*problem, info);
+    RunContext context{init, algorithm, trace};
+
+    OptimizerResult result = optimizer->run(objective, context);
+    rec.evaluations = objective.used();
+    rec.iterations = result.iterations;
+    out.trace_csv = trace.take();
+    if (objective.failed()) throw EvaluationError(objective.failure());
+    if (objective.used() > objective.budget()) {
+      throw EvaluationError(fmt::format("used {} evaluations, over the budget of {}", objective.used(),
+                                        objective.budget()));
+    }
+    if (!trace.error().empty()) throw EvaluationError("noise-free value of a recommendation: " + trace.error());
+
+    rec.believed = result.believed;
+    if (result.population_believed.size() > 0) rec.population_mean = result.population_believed.mean();
+    const AssessmentResult a = assess(*problem, info, result, matrix.assessment, assessment_rng);
+    rec.value = a.value;
+    rec.assessment = a.method;
+    rec.recommendation.assign(result.recommendation.data(), result.recommendation.data() + result.recommendation.size());
+  } catch (const std::exception& e) {
+    rec.status = "failed";
+    rec.error = e.what();
+  }
+  rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace noisebench

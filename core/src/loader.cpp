@@ -1,0 +1,311 @@
+#include <noisebench/error.hpp>
+#include <noisebench/loader.hpp>
+#include <noisebench/plugin.hpp>
+#include <noisebench/suggest.hpp>
+#include <noisebench/version.hpp>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace noisebench {
+
+const char* host_toolchain() noexcept { return NOISEBENCH_TOOLCHAIN; }
+
+/// A loaded library and its checked descriptor. Components keep it alive.
+class LoadedLibrary {
+ public:
+  LoadedLibrary(boost::dll::shared_library lib, const noisebench_descriptor* d)
+      : lib_(std::move(lib)), descriptor_(d) {}
+  const noisebench_descriptor* descriptor() const noexcept { return descriptor_; }
+
+ private:
+  boost::dll::shared_library lib_;
+  const noisebench_descriptor* descriptor_;
+};
+
+namespace {
+
+std::string rebuild_hint(const fs::path& file) {
+  return fmt::format("rebuild {} against noisebench {} (ABI {}, toolchain {})", file.filename().string(),
+                     kSdkVersion, kAbiVersion, NOISEBENCH_TOOLCHAIN);
+}
+
+[[noreturn]] void port_failed(const ComponentInfo& info, const char* what, const PortStatus& st) {
+  throw EvaluationError(fmt::format("{} '{}': {} failed: {}", to_string(info.kind), info.name, what, st.message));
+}
+
+// Host wrappers: the author-facing interfaces implemented over a plugin port.
+// Each keeps the library loaded and rethrows a port failure as EvaluationError.
+
+class HostProblem final : public Problem {
+ public:
+  HostProblem(const ComponentInfo& info, ProblemPort* port) : info_(info), port_(port) {}
+  ~HostProblem() override { info_.raw->destroy(info_.raw->context, port_); }
+  ProblemInfo info() const override {
+    ProblemInfo out;
+    if (auto st = port_->info(out); !st.ok) port_failed(info_, "info", st);
+    return out;
+  }
+  void evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) override {
+    if (auto st = port_->evaluate(x, out, rng); !st.ok) port_failed(info_, "evaluate", st);
+  }
+  void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
+    if (auto st = port_->evaluate_true(x, out); !st.ok) port_failed(info_, "evaluate_true", st);
+  }
+  void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override {
+    if (auto st = port_->record(x, rng, path); !st.ok) port_failed(info_, "record", st);
+  }
+
+ private:
+  ComponentInfo info_;
+  ProblemPort* port_;
+};
+
+class HostNoise final : public NoiseModel {
+ public:
+  HostNoise(const ComponentInfo& info, NoisePort* port) : info_(info), port_(port) {}
+  ~HostNoise() override { info_.raw->destroy(info_.raw->context, port_); }
+  void bind(const ProblemInfo& problem) override {
+    if (auto st = port_->bind(problem); !st.ok) {
+      throw ConfigError(fmt::format("noise '{}': {}", info_.name, st.message));
+    }
+  }
+  void apply(const CandidatesRef& x, ValuesRef values, Rng& rng) override {
+    if (auto st = port_->apply(x, values, rng); !st.ok) port_failed(info_, "apply", st);
+  }
+
+ private:
+  ComponentInfo info_;
+  NoisePort* port_;
+};
+
+class HostOptimizer final : public Optimizer {
+ public:
+  HostOptimizer(const ComponentInfo& info, OptimizerPort* port) : info_(info), port_(port) {}
+  ~HostOptimizer() override { info_.raw->destroy(info_.raw->context, port_); }
+  void check(const ProblemInfo& problem) const override {
+    if (auto st = port_->check(problem); !st.ok) {
+      throw ConfigError(fmt::format("optimizer '{}': {}", info_.name, st.message));
+    }
+  }
+  OptimizerResult run(Objective& objective, RunContext& context) override {
+    OptimizerResult out;
+    if (auto st = port_->run(objective, context, out); !st.ok) port_failed(info_, "run", st);
+    return out;
+  }
+
+ private:
+  ComponentInfo info_;
+  OptimizerPort* port_;
+};
+
+}  // namespace
+
+Registry::Registry() = default;
+Registry::~Registry() = default;
+
+std::vector<fs::path> Registry::search_path(const std::vector<fs::path>& extra) {
+  std::vector<fs::path> dirs = extra;
+  if (const char* env = std::getenv("NOISEBENCH_PLUGIN_PATH"); env != nullptr) {
+    std::string s(env);
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      const std::size_t end = std::min(s.find(':', start), s.size());
+      if (end > start) dirs.emplace_back(s.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  try {
+    const fs::path exe = boost::dll::program_location().string();
+    dirs.push_back(exe.parent_path().parent_path() / "lib" / "noisebench" / "plugins");
+  } catch (const std::exception&) {
+    // No executable location (unusual platforms): rely on the explicit paths.
+  }
+  return dirs;
+}
+
+void Registry::load_search_path(const std::vector<fs::path>& extra) {
+  std::vector<fs::path> seen;
+  for (const auto& dir : search_path(extra)) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    const fs::path canonical = fs::weakly_canonical(dir, ec);
+    if (std::find(seen.begin(), seen.end(), canonical) != seen.end()) continue;
+    seen.push_back(canonical);
+    load_directory(canonical);
+  }
+}
+
+void Registry::load_directory(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw PluginLoadError(fmt::format("{}: not a directory", dir.string()));
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".so") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) load_library(f);
+}
+
+void Registry::load_library(const fs::path& file) {
+  std::error_code ec;
+  const fs::path path = fs::weakly_canonical(file, ec);
+  if (std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end()) return;
+  if (!fs::exists(path)) throw PluginLoadError(fmt::format("{}: no such plugin library", file.string()));
+
+  boost::dll::shared_library lib;
+  try {
+    lib.load(path.string(), boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginLoadError(fmt::format("{}: cannot load library: {}", path.string(), e.what()));
+  }
+  if (!lib.has(NOISEBENCH_ENTRY_SYMBOL)) {
+    throw PluginLoadError(fmt::format("{}: not a noisebench plugin (no entry symbol '{}'; define one with "
+                                      "NOISEBENCH_PLUGIN)",
+                                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
+  }
+  auto entry = lib.get_alias<const noisebench_descriptor*()>(NOISEBENCH_ENTRY_SYMBOL);
+  const noisebench_descriptor* d = entry();
+  if (d == nullptr) throw PluginLoadError(fmt::format("{}: the entry symbol returned no descriptor", path.string()));
+  // The ABI version is the first member: check it before reading anything else.
+  if (d->abi_version != kAbiVersion) {
+    throw AbiMismatchError(fmt::format("{}: plugin ABI version {} does not match the host's {}; {}", path.string(),
+                                       d->abi_version, kAbiVersion, rebuild_hint(path)));
+  }
+  if (d->struct_size != sizeof(noisebench_descriptor)) {
+    throw AbiMismatchError(fmt::format("{}: descriptor size {} does not match the host's {}; {}", path.string(),
+                                       d->struct_size, sizeof(noisebench_descriptor), rebuild_hint(path)));
+  }
+  if (std::string_view(d->toolchain) != NOISEBENCH_TOOLCHAIN) {
+    throw AbiMismatchError(fmt::format("{}: plugin toolchain '{}' does not match the host's '{}'; {}", path.string(),
+                                       d->toolchain, NOISEBENCH_TOOLCHAIN, rebuild_hint(path)));
+  }
+  if (d->error != nullptr) {
+    throw PluginLoadError(fmt::format("{}: the plugin could not describe itself: {}", path.string(), d->error));
+  }
+
+  auto handle = std::make_shared<LoadedLibrary>(std::move(lib), d);
+  std::vector<ComponentInfo> found;
+  for (std::uint32_t i = 0; i < d->component_count; ++i) {
+    const noisebench_component& c = d->components[i];
+    ComponentInfo info;
+    if (c.kind < 1 || c.kind > 3) {
+      throw PluginLoadError(fmt::format("{}: component {} has unknown kind {}", path.string(), i, c.kind));
+    }
+    info.kind = static_cast<ComponentKind>(c.kind);
+    info.name = c.name;
+    info.version = c.version;
+    info.description = c.description;
+    try {
+      info.schema = Schema::from_json(json::parse(c.schema_json));
+    } catch (const std::exception& e) {
+      throw PluginLoadError(fmt::format("{}: component '{}' has an invalid schema: {}", path.string(), info.name,
+                                        e.what()));
+    }
+    info.library = path;
+    info.library_sdk_version = d->sdk_version;
+    info.handle = handle;
+    info.raw = &c;
+    if (const auto* other = find(info.name); other != nullptr) {
+      throw PluginLoadError(fmt::format("duplicate component name '{}': provided by {} and by {}", info.name,
+                                        other->library.string(), path.string()));
+    }
+    for (const auto& f : found) {
+      if (f.name == info.name) {
+        throw PluginLoadError(
+            fmt::format("duplicate component name '{}': provided twice by {}", info.name, path.string()));
+      }
+    }
+    found.push_back(std::move(info));
+  }
+  for (auto& f : found) {
+    std::string name = f.name;
+    components_.emplace(std::move(name), std::move(f));
+  }
+  libraries_.push_back(path);
+}
+
+const ComponentInfo* Registry::find(std::string_view name) const noexcept {
+  auto it = components_.find(name);
+  return it == components_.end() ? nullptr : &it->second;
+}
+
+const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) const {
+  const ComponentInfo* c = find(name);
+  if (c != nullptr && c->kind == kind) return *c;
+  if (c != nullptr) {
+    throw ConfigError(fmt::format("'{}' is a {} component, not a {}", name, to_string(c->kind), to_string(kind)));
+  }
+  throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), name, did_you_mean(name, names(kind))));
+}
+
+std::vector<const ComponentInfo*> Registry::components(std::optional<ComponentKind> kind) const {
+  std::vector<const ComponentInfo*> out;
+  for (const auto& [name, info] : components_) {
+    if (!kind || info.kind == *kind) out.push_back(&info);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const ComponentInfo* a, const ComponentInfo* b) {
+    return static_cast<int>(a->kind) < static_cast<int>(b->kind);
+  });
+  return out;
+}
+
+std::vector<std::string> Registry::names(ComponentKind kind) const {
+  std::vector<std::string> out;
+  for (const auto& [name, info] : components_) {
+    if (info.kind == kind) out.push_back(name);
+  }
+  return out;
+}
+
+std::vector<fs::path> Registry::libraries() const { return libraries_; }
+
+void* Registry::create_port(const ComponentInfo& info, const json& params) const {
+  char error[2048] = {0};
+  void* port = info.raw->create(info.raw->context, params.dump().c_str(), error, sizeof error);
+  if (port == nullptr) {
+    throw ConfigError(error[0] != '\0' ? std::string(error)
+                                       : fmt::format("{} '{}': create failed without a message",
+                                                     to_string(info.kind), info.name));
+  }
+  return port;
+}
+
+std::unique_ptr<Problem> Registry::create_problem(std::string_view name, const json& params) const {
+  const auto& info = get(name, ComponentKind::problem);
+  return std::make_unique<HostProblem>(info, static_cast<ProblemPort*>(create_port(info, params)));
+}
+
+std::unique_ptr<NoiseModel> Registry::create_noise(std::string_view name, const json& params) const {
+  const auto& info = get(name, ComponentKind::noise);
+  return std::make_unique<HostNoise>(info, static_cast<NoisePort*>(create_port(info, params)));
+}
+
+std::unique_ptr<Optimizer> Registry::create_optimizer(std::string_view name, const json& params) const {
+  const auto& info = get(name, ComponentKind::optimizer);
+  return std::make_unique<HostOptimizer>(info, static_cast<OptimizerPort*>(create_port(info, params)));
+}
+
+std::unique_ptr<Problem> Registry::make_problem(std::string_view name, const json& given) const {
+  const auto& info = get(name, ComponentKind::problem);
+  return create_problem(name, info.schema.resolve(given, info.name, "", ""));
+}
+
+std::unique_ptr<NoiseModel> Registry::make_noise(std::string_view name, const json& given) const {
+  const auto& info = get(name, ComponentKind::noise);
+  return create_noise(name, info.schema.resolve(given, info.name, "", ""));
+}
+
+std::unique_ptr<Optimizer> Registry::make_optimizer(std::string_view name, const json& given) const {
+  const auto& info = get(name, ComponentKind::optimizer);
+  return create_optimizer(name, info.schema.resolve(given, info.name, "", ""));
+}
+
+}  // namespace noisebench

@@ -1,0 +1,1 @@
+noisebench_add_plugin(noisebench_gaussian SOURCES gaussian.cpp)

@@ -1,0 +1,32 @@
+// Additive Gaussian noise: observed = f + N(0, sigma^2), the noise model of
+// Pugh, Zhang & Martinoli (2005). sigma = 0 returns f exactly and draws nothing.
+#include <noisebench/error.hpp>
+#include <noisebench/noise.hpp>
+#include <noisebench/plugin.hpp>
+
+namespace {
+
+class Gaussian final : public noisebench::NoiseModel {
+ public:
+  explicit Gaussian(const nlohmann::json& p) : sigma_(p.at("sigma").get<double>()) {}
+
+  void apply(const noisebench::CandidatesRef& /*x*/, noisebench::ValuesRef values, noisebench::Rng& rng) override {
+    if (sigma_ == 0.0) return;
+    for (Eigen::Index i = 0; i < values.size(); ++i) values[i] += sigma_ * rng.normal();
+  }
+
+ private:
+  double sigma_;
+};
+
+noisebench::Schema schema() {
+  noisebench::Schema s;
+  s.add(noisebench::Param::number("sigma", 1.0, "standard deviation of the additive noise").at_least(0.0));
+  return s;
+}
+
+}  // namespace
+
+NOISEBENCH_PLUGIN(plugin) {
+  plugin.noise<Gaussian>("gaussian", "1.0.0", "additive Gaussian noise: f + N(0, sigma^2)", schema());
+}

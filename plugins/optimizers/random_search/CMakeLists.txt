@@ -1,0 +1,1 @@
+noisebench_add_plugin(noisebench_random_search SOURCES random_search.cpp)

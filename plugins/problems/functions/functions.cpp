@@ -1,0 +1,117 @@
+#include "functions.hpp"
+
+#include <noisebench/error.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace noisebench::functions {
+
+const char* name_of(Kind kind) noexcept {
+  switch (kind) {
+    case Kind::sphere:
+      return "sphere";
+    case Kind::rosenbrock:
+      return "rosenbrock";
+    case Kind::rastrigin:
+      return "rastrigin";
+    case Kind::griewank:
+      return "griewank";
+    case Kind::ackley:
+      return "ackley";
+  }
+  return "unknown";
+}
+
+Schema schema(Kind kind) {
+  Schema s;
+  s.add(Param::integer("dimension", 30, "number of variables n").at_least(kind == Kind::rosenbrock ? 2 : 1).at_most(100000));
+  s.add(Param::number("lower", -5.12, "lower bound of every variable"));
+  s.add(Param::number("upper", 5.12, "upper bound of every variable (must exceed lower)"));
+  return s;
+}
+
+TestFunction::TestFunction(Kind kind, const nlohmann::json& params)
+    : TestFunction(kind, params.at("dimension").get<int>(), params.at("lower").get<double>(),
+                   params.at("upper").get<double>()) {}
+
+TestFunction::TestFunction(Kind kind, int dimension, double lower, double upper)
+    : kind_(kind), dimension_(dimension), lower_(lower), upper_(upper) {
+  if (!(lower < upper)) {
+    throw ParameterError(fmt::format("{}: upper must be greater than lower, got lower {} and upper {}", name_of(kind),
+                                     lower, upper));
+  }
+  if (dimension < 1 || (kind == Kind::rosenbrock && dimension < 2)) {
+    throw ParameterError(fmt::format("{}: dimension must be >= {}, got {}", name_of(kind),
+                                     kind == Kind::rosenbrock ? 2 : 1, dimension));
+  }
+  inv_sqrt_index_ = Eigen::ArrayXd::LinSpaced(dimension, 1.0, static_cast<double>(dimension)).rsqrt();
+}
+
+ProblemInfo TestFunction::info() const {
+  ProblemInfo info;
+  info.dimension = dimension_;
+  info.sense = Sense::minimize;
+  info.bounds = Box::uniform(dimension_, lower_, upper_);
+  info.init_box = info.bounds;
+  info.optimum = 0.0;
+  info.has_true_value = true;
+  info.stochastic = false;
+  return info;
+}
+
+void TestFunction::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/) { evaluate_true(x, out); }
+
+void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) {
+  if (x.rows() != dimension_) {
+    throw EvaluationError(fmt::format("{}: candidates have {} rows, expected dimension {}", name_of(kind_), x.rows(),
+                                      dimension_));
+  }
+  if (kind_ == Kind::griewank) {
+    const double inv = 1.0 / 4000.0;
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      const auto c = x.col(j).array();
+      out[j] = 1.0 + inv * c.square().sum() - (c * inv_sqrt_index_).cos().prod();
+    }
+    return;
+  }
+  evaluate_batch(kind_, x, out);
+}
+
+void evaluate_batch(Kind kind, const CandidatesRef& x, ValuesRef out) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  const Eigen::Index n = x.rows();
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    const auto c = x.col(j).array();
+    switch (kind) {
+      case Kind::sphere:
+        out[j] = c.square().sum();
+        break;
+      case Kind::rosenbrock: {
+        const auto head = c.head(n - 1);
+        const auto tail = c.tail(n - 1);
+        out[j] = (100.0 * (head.square() - tail).square() + (1.0 - head).square()).sum();
+        break;
+      }
+      case Kind::rastrigin:
+        out[j] = (c.square() - 10.0 * (two_pi * c).cos() + 10.0).sum();
+        break;
+      case Kind::griewank: {
+        double prod = 1.0;
+        for (Eigen::Index i = 0; i < n; ++i) prod *= std::cos(c[i] / std::sqrt(static_cast<double>(i + 1)));
+        out[j] = 1.0 + c.square().sum() / 4000.0 - prod;
+        break;
+      }
+      case Kind::ackley: {
+        const double dn = static_cast<double>(n);
+        out[j] = -20.0 * std::exp(-0.2 * std::sqrt(c.square().sum() / dn)) - std::exp((two_pi * c).cos().sum() / dn) +
+                 20.0 + std::numbers::e;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace noisebench::functions

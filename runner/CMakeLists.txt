@@ -1,0 +1,26 @@
+# The `noisebench` command. Each subcommand lives in its own source file
+# (src/<command>.cpp) and registers itself from main.cpp.
+find_package(Git QUIET)
+set(NOISEBENCH_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse HEAD
+                  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                  OUTPUT_VARIABLE _commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _rc)
+  if(_rc EQUAL 0)
+    set(NOISEBENCH_GIT_COMMIT "${_commit}")
+  endif()
+endif()
+
+file(GLOB _runner_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_executable(noisebench ${_runner_sources})
+target_include_directories(noisebench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(noisebench PRIVATE noisebench::core noisebench::reports CLI11::CLI11 fmt::fmt Threads::Threads)
+target_compile_definitions(noisebench PRIVATE
+  NOISEBENCH_GIT_COMMIT="${NOISEBENCH_GIT_COMMIT}"
+  NOISEBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+if(MPI_C_FOUND)
+  target_link_libraries(noisebench PRIVATE MPI::MPI_C)
+  target_compile_definitions(noisebench PRIVATE NOISEBENCH_HAVE_MPI=1)
+endif()
+set_target_properties(noisebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS noisebench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
