@@ -1,8 +1,14 @@
-# Every folder plugins/<kind>/<name>/ with a CMakeLists.txt is one plugin library.
+# Every folder plugins/<kind>/<name>/ with a CMakeLists.txt is one plugin
+# library. NOISEBENCH_PLUGINS (a list of folder names) builds only those.
+set(NOISEBENCH_PLUGINS "" CACHE STRING "Plugin folders to build (empty: all)")
 foreach(kind optimizers problems noise)
   file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*")
   list(SORT _dirs)
   foreach(dir IN LISTS _dirs)
+    get_filename_component(_name "${dir}" NAME)
+    if(NOISEBENCH_PLUGINS AND NOT _name IN_LIST NOISEBENCH_PLUGINS)
+      continue()
+    endif()
     if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
       add_subdirectory("${dir}")
     endif()

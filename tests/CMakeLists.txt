@@ -7,7 +7,7 @@ include(GoogleTest)
 function(noisebench_add_test name)
   cmake_parse_arguments(NBT "" "" "SOURCES;LIBRARIES;DEPENDS" ${ARGN})
   add_executable(${name} ${NBT_SOURCES})
-  target_link_libraries(${name} PRIVATE noisebench::core GTest::gtest GTest::gtest_main ${NBT_LIBRARIES})
+  target_link_libraries(${name} PRIVATE noisebench::core fmt::fmt GTest::gtest GTest::gtest_main ${NBT_LIBRARIES})
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   target_compile_definitions(${name} PRIVATE
     NOISEBENCH_TEST_PLUGIN_DIR="${NOISEBENCH_PLUGIN_OUTPUT_DIRECTORY}"

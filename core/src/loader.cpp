@@ -241,7 +241,7 @@ const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) co
   const ComponentInfo* c = find(name);
   if (c != nullptr && c->kind == kind) return *c;
   if (c != nullptr) {
-    throw ConfigError(fmt::format("'{}' is a {} component, not a {}", name, to_string(c->kind), to_string(kind)));
+    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name, to_string(c->kind), to_string(kind)));
   }
   throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), name, did_you_mean(name, names(kind))));
 }

@@ -1,0 +1,153 @@
+#include <noisebench/error.hpp>
+#include <noisebench/matrix.hpp>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace noisebench;
+using nlohmann::json;
+
+namespace {
+
+json base() {
+  return json::parse(R"({
+    "name": "t", "seed": 3, "runs": 2, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 4}}],
+    "noise": [{"plugin": "gaussian", "sweep": {"sigma": [0, 0.5, 1]}}],
+    "optimizers": [{"label": "RS", "plugin": "random_search"}]
+  })");
+}
+
+std::string error_of(const json& doc) {
+  try {
+    Matrix::from_json(doc, "m.json", test::bundled());
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Matrix, ExpandsSweepsIntoCells) {
+  const Matrix m = Matrix::from_json(base(), "m.json", test::bundled());
+  ASSERT_EQ(m.cells.size(), 3u);
+  EXPECT_EQ(m.run_count(), 6u);
+  EXPECT_EQ(m.cells[1].noise.label, "gaussian(sigma=0.5)");
+  EXPECT_EQ(m.cells[1].noise.layers[0].params.at("sigma"), 0.5);
+  EXPECT_EQ(m.cells[2].key, "sphere|gaussian(sigma=1)|RS");
+  EXPECT_EQ(m.cells[0].problem.params.at("dimension"), 4);
+  EXPECT_EQ(m.cells[0].problem.params.at("lower"), -5.12);  // default filled in
+  EXPECT_EQ(m.cells[0].budget, 100);
+}
+
+TEST(Matrix, ProductOfSeveralSweptParameters) {
+  json d = base();
+  d["problems"][0] = json::parse(R"({"plugin": "sphere", "sweep": {"dimension": [2, 3], "upper": [1, 2, 3]}})");
+  const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+  EXPECT_EQ(m.cells.size(), 2u * 3u * 3u);
+  EXPECT_EQ(m.cells[0].problem.label, "sphere(dimension=2,upper=1)");
+}
+
+TEST(Matrix, NoiseStacksAndNoiseFree) {
+  json d = base();
+  d["noise"] = json::parse(R"([[{"plugin": "gaussian", "params": {"sigma": 1}},
+                                {"plugin": "gaussian", "label": "g2", "sweep": {"sigma": [2, 3]}}]])");
+  Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+  ASSERT_EQ(m.cells.size(), 2u);
+  EXPECT_EQ(m.cells[0].noise.layers.size(), 2u);
+  EXPECT_EQ(m.cells[1].noise.label, "gaussian+g2(sigma=3)");
+  d.erase("noise");
+  m = Matrix::from_json(d, "m.json", test::bundled());
+  ASSERT_EQ(m.cells.size(), 1u);
+  EXPECT_EQ(m.cells[0].noise.label, "none");
+  EXPECT_TRUE(m.cells[0].noise.layers.empty());
+}
+
+TEST(Matrix, MoreSpecificBudgetWins) {
+  json d = base();
+  d["problems"][0]["budget"] = {{"evaluations", 50}};
+  d["optimizers"].push_back(json::parse(R"({"label": "RS2", "plugin": "random_search", "budget": {"evaluations": 7}})"));
+  const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+  EXPECT_EQ(m.cells[0].budget, 50);
+  EXPECT_EQ(m.cells[1].budget, 7);
+}
+
+TEST(Matrix, SeedsDependOnCellAndRunOnly) {
+  const Matrix a = Matrix::from_json(base(), "m.json", test::bundled());
+  json d = base();
+  d["optimizers"].insert(d["optimizers"].begin(), json::parse(R"({"label": "other", "plugin": "random_search"})"));
+  const Matrix b = Matrix::from_json(d, "m.json", test::bundled());
+  // Adding a cell does not change the seeds of the others.
+  EXPECT_EQ(a.seed_of(a.cells[0], 1), b.seed_of(b.cells[1], 1));
+  EXPECT_NE(a.seed_of(a.cells[0], 0), a.seed_of(a.cells[0], 1));
+}
+
+TEST(Matrix, BadInputMessages) {
+  json d = base();
+  d["runs"] = 0;
+  EXPECT_EQ(error_of(d), "m.json: runs must be an integer >= 1, got 0 (at /runs)");
+  d = base();
+  d["budget"]["evaluations"] = 0;
+  EXPECT_EQ(error_of(d), "m.json: budget.evaluations must be an integer >= 1, got 0 (at /budget/evaluations)");
+  d = base();
+  d["runs"] = "five";
+  EXPECT_EQ(error_of(d), "m.json: runs must be an integer >= 1, got \"five\" (at /runs)");
+  d = base();
+  d["optimisers"] = d["optimizers"];
+  EXPECT_EQ(error_of(d), "m.json: unknown field 'optimisers'; did you mean 'optimizers'? (at /optimisers)");
+  d = base();
+  d["problems"][0]["plugin"] = "sphera";
+  EXPECT_EQ(error_of(d), "m.json: unknown problem 'sphera'; did you mean 'sphere'? (at /problems/0/plugin)");
+  d = base();
+  d["problems"][0]["params"]["dimension"] = -3;
+  EXPECT_EQ(error_of(d),
+            "sphere: dimension must be an integer in [1, 100000], got -3 (at /problems/0/params/dimension in m.json)");
+  d = base();
+  d["noise"][0]["sweep"]["sigma"] = json::array();
+  EXPECT_EQ(error_of(d), "m.json: sweep.sigma must be a non-empty array of values, got [] (at /noise/0/sweep/sigma)");
+  d = base();
+  d["noise"][0]["sweep"]["sigma"][2] = -1;
+  EXPECT_EQ(error_of(d), "gaussian: sigma must be a number >= 0, got -1 (at /noise/0/sweep/sigma/2 in m.json)");
+  d = base();
+  d["problems"][0]["lable"] = "x";
+  EXPECT_EQ(error_of(d), "m.json: unknown field 'lable'; did you mean 'label'? (at /problems/0/lable)");
+  d = base();
+  d.erase("budget");
+  EXPECT_EQ(error_of(d), "m.json: budget must be given at the top level or on every problem or optimizer, got null "
+                         "(at /budget)");
+  d = base();
+  d["optimizers"].push_back(d["optimizers"][0]);
+  EXPECT_EQ(error_of(d), "m.json: optimizer label 'RS' is used twice (at /optimizers/0 and /optimizers/1); give one "
+                         "of them a 'label'");
+  d = base();
+  d["problems"] = json::array();
+  EXPECT_EQ(error_of(d), "m.json: problems must be a non-empty array, got [] (at /problems)");
+  d = base();
+  d["problems"][0]["params"]["upper"] = -10;
+  EXPECT_EQ(error_of(d), "m.json: sphere: upper must be greater than lower, got lower -5.12 and upper -10 (at "
+                         "/problems/0)");
+  d = base();
+  d["assessment"] = {{"mode", "true-value"}};
+  EXPECT_EQ(error_of(d), "m.json: mode must be one of auto, true_value, reevaluate, got \"true-value\"; did you mean "
+                         "'true_value'? (at /assessment/mode)");
+}
+
+TEST(Matrix, FileErrors) {
+  test::TempDir dir;
+  try {
+    Matrix::load(dir / "missing.json", test::bundled());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "missing.json").string() + ": cannot open file: no such file or not readable");
+  }
+  test::write_file(dir / "bad.json", "{\n  \"name\": \"x\",\n  \"runs\": 3,,\n}\n");
+  try {
+    Matrix::load(dir / "bad.json", test::bundled());
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("bad.json: malformed JSON: parse error at line 3, column 13"), std::string::npos) << msg;
+  }
+}

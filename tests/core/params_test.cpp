@@ -1,0 +1,88 @@
+#include <noisebench/error.hpp>
+#include <noisebench/params.hpp>
+
+#include <gtest/gtest.h>
+
+using noisebench::Param;
+using noisebench::ParameterError;
+using noisebench::Schema;
+using nlohmann::json;
+
+namespace {
+
+Schema demo() {
+  Schema s;
+  s.add(Param::integer("swarm_size", 20, "particles").at_least(1));
+  s.add(Param::number("w", 0.6, "inertia").at_least(0.0).at_most(2.0));
+  s.add(Param::choice("topology", "ring", {"ring", "global"}, "neighbourhood"));
+  s.add(Param::boolean("reevaluate", false, "re-evaluate personal bests"));
+  s.add(Param::aggregate("aggregate", "mean", "how to combine"));
+  s.add(Param::number_list("weights", json::array(), "fixed weights"));
+  return s;
+}
+
+std::string error_of(const json& given) {
+  try {
+    demo().resolve(given, "pso", "/optimizers/0/params", "m.json");
+  } catch (const ParameterError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Params, DefaultsAreFilledIn) {
+  const json r = demo().resolve(json{{"w", 0.7}}, "pso", "", "");
+  EXPECT_EQ(r.at("swarm_size"), 20);
+  EXPECT_EQ(r.at("w"), 0.7);
+  EXPECT_EQ(r.at("topology"), "ring");
+  EXPECT_EQ(r.at("aggregate"), "mean");
+}
+
+TEST(Params, ErrorsNameSubjectFieldRuleValueAndPlace) {
+  EXPECT_EQ(error_of({{"w", 3}}),
+            "pso: w must be a number in [0, 2], got 3 (at /optimizers/0/params/w in m.json)");
+  EXPECT_EQ(error_of({{"swarm_size", 0}}),
+            "pso: swarm_size must be an integer >= 1, got 0 (at /optimizers/0/params/swarm_size in m.json)");
+  EXPECT_EQ(error_of({{"swarm_size", 2.5}}),
+            "pso: swarm_size must be an integer >= 1, got 2.5 (at /optimizers/0/params/swarm_size in m.json)");
+  EXPECT_EQ(error_of({{"topology", "rign"}}),
+            "pso: topology must be one of ring, global, got \"rign\"; did you mean 'ring'? (at "
+            "/optimizers/0/params/topology in m.json)");
+  EXPECT_EQ(error_of({{"swarm_sise", 10}}),
+            "pso: unknown parameter 'swarm_sise'; did you mean 'swarm_size'? (at /optimizers/0/params/swarm_sise in "
+            "m.json)");
+  EXPECT_EQ(error_of({{"reevaluate", "yes"}}),
+            "pso: reevaluate must be true or false, got \"yes\" (at /optimizers/0/params/reevaluate in m.json)");
+  EXPECT_NE(error_of({{"aggregate", "avg"}}).find("aggregate must be one of worst, best, mean, median"),
+            std::string::npos);
+  EXPECT_NE(error_of({{"weights", {1, "x"}}}).find("weights must be a list of numbers"), std::string::npos);
+  EXPECT_EQ(error_of(json::array()), "pso: params must be an object, got [] (at /optimizers/0/params in m.json)");
+}
+
+TEST(Params, IntegralFloatsBecomeIntegers) {
+  const json r = demo().resolve(json{{"swarm_size", 30.0}}, "pso", "", "");
+  EXPECT_TRUE(r.at("swarm_size").is_number_integer());
+}
+
+TEST(Params, SchemaRoundTripsThroughJson) {
+  const Schema s = Schema::from_json(demo().to_json());
+  ASSERT_EQ(s.params().size(), 6u);
+  EXPECT_EQ(s.find("w")->rule(), "be a number in [0, 2]");
+  EXPECT_EQ(s.find("topology")->choices.size(), 2u);
+}
+
+TEST(Params, PresetsOverrideDefaultsOnly) {
+  const Schema s = demo().with_defaults({{"reevaluate", true}, {"aggregate", "worst"}});
+  const json r = s.resolve(nullptr, "pso_min", "", "");
+  EXPECT_EQ(r.at("reevaluate"), true);
+  EXPECT_EQ(r.at("aggregate"), "worst");
+  EXPECT_THROW(demo().with_defaults({{"nope", 1}}), noisebench::PluginLoadError);
+}
+
+TEST(Params, RequiredParameters) {
+  Schema s;
+  s.add(Param::string("algorithm", "", "which").mandatory());
+  EXPECT_THROW(s.resolve(json::object(), "nlopt", "", ""), ParameterError);
+}
