@@ -1,0 +1,1 @@
+noisebench_add_benchmark(bench_ga SOURCES bench_ga.cpp)
