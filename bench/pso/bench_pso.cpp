@@ -1,0 +1,185 @@
+// bench_pso: what the PSO plugin costs per evaluation on sphere-30 (20
+// particles, ring k = 1, 8000 evaluations: the 2005 paper's setting), measured
+// through the real plugin boundary (Registry -> sphere and pso components ->
+// BudgetedObjective with a NoiseStack), next to a plain loop of the same update
+// rule written inline here: same Rng streams, same draw order, same boundary
+// rule (clamp and zero the velocity), the sphere evaluated inline.
+//
+//   pso/sphere/d:30/plugin   the plugin run, timed by Google Benchmark
+//   pso/sphere/d:30/hand     the hand-written loop
+//   pso/sphere/d:30/ratio    both, interleaved run by run and timed in thread
+//                            CPU time (fair on a busy machine); counters
+//                            plugin_ns, hand_ns (per evaluation), ratio =
+//                            plugin / hand, and identical (1 when both runs
+//                            end with the bit-identical best value).
+// Goal: ratio <= 1.1 and about 1 us per evaluation or less.
+#include <noisebench/evaluation.hpp>
+#include <noisebench/loader.hpp>
+#include <noisebench/optimizer.hpp>
+#include <noisebench/rng.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <ctime>
+#include <memory>
+#include <string>
+
+namespace {
+
+constexpr int kDim = 30;
+constexpr int kSwarm = 20;
+constexpr std::int64_t kBudget = 8000;
+constexpr std::uint64_t kSeed = 2005;
+
+const noisebench::Registry& registry() {
+  static const std::unique_ptr<noisebench::Registry> reg = [] {
+    auto r = std::make_unique<noisebench::Registry>();
+    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
+    return r;
+  }();
+  return *reg;
+}
+
+/// One run of the plugin; returns its believed best value.
+class PluginRun {
+ public:
+  PluginRun()
+      : problem_(registry().make_problem("sphere", {{"dimension", kDim}})),
+        optimizer_(registry().make_optimizer("pso", {{"swarm_size", kSwarm}})),
+        info_(problem_->info()) {}
+
+  double operator()() {
+    noisebench::Rng init(kSeed), algorithm(kSeed + 1), problem_rng(kSeed + 2), noise_rng(kSeed + 3);
+    noisebench::BudgetedObjective objective(*problem_, info_, noise_, kBudget, problem_rng, noise_rng);
+    noisebench::NullObserver observer;
+    noisebench::RunContext ctx{init, algorithm, observer};
+    return optimizer_->run(objective, ctx).believed;
+  }
+
+ private:
+  std::unique_ptr<noisebench::Problem> problem_;
+  std::unique_ptr<noisebench::Optimizer> optimizer_;
+  noisebench::ProblemInfo info_;
+  noisebench::NoiseStack noise_;  // noise-free: the cost measured is the optimizer's
+};
+
+/// The same PSO written as one plain loop, no plugin, no objective.
+double hand_run() {
+  const double lo = -5.12, hi = 5.12, w = 0.6, pw = 2.0, nw = 2.0, reach = (hi - lo) * 0.5;
+  noisebench::Rng init(kSeed), algorithm(kSeed + 1);
+  Eigen::MatrixXd x(kDim, kSwarm), v(kDim, kSwarm), p(kDim, kSwarm);
+  Eigen::VectorXd fx(kSwarm), fp(kSwarm);
+  int nbest[kSwarm];
+  for (int i = 0; i < kSwarm; ++i)
+    for (int j = 0; j < kDim; ++j) x(j, i) = init.uniform(lo, hi);
+  for (int i = 0; i < kSwarm; ++i)
+    for (int j = 0; j < kDim; ++j) v(j, i) = algorithm.uniform(-reach, reach);
+  for (int i = 0; i < kSwarm; ++i) fx[i] = x.col(i).array().square().sum();
+  p = x;
+  fp = fx;
+  std::int64_t used = kSwarm;
+  while (used < kBudget) {
+    for (int i = 0; i < kSwarm; ++i) {
+      const int l = (i + kSwarm - 1) % kSwarm, r = (i + 1) % kSwarm;
+      int b = i;
+      for (int j : {l, r}) {
+        if (fp[j] < fp[b] || (fp[j] == fp[b] && j < b)) b = j;
+      }
+      nbest[i] = b;
+    }
+    for (int i = 0; i < kSwarm; ++i) {
+      for (int j = 0; j < kDim; ++j) {
+        const double r1 = algorithm.uniform(), r2 = algorithm.uniform();
+        v(j, i) = w * (v(j, i) + pw * r1 * (p(j, i) - x(j, i)) + nw * r2 * (p(j, nbest[i]) - x(j, i)));
+        x(j, i) += v(j, i);
+        if (x(j, i) < lo || x(j, i) > hi) {
+          x(j, i) = x(j, i) < lo ? lo : hi;
+          v(j, i) = 0.0;
+        }
+      }
+    }
+    const int n = static_cast<int>(std::min<std::int64_t>(kSwarm, kBudget - used));
+    for (int i = 0; i < n; ++i) fx[i] = x.col(i).array().square().sum();
+    used += n;
+    for (int i = 0; i < n; ++i) {
+      if (fx[i] < fp[i]) {
+        p.col(i) = x.col(i);
+        fp[i] = fx[i];
+      }
+    }
+  }
+  return fp.minCoeff();
+}
+
+void report_per_eval(benchmark::State& state) {
+  state.SetItemsProcessed(state.iterations() * kBudget);
+  // Seconds (CPU) per evaluation, printed with an SI prefix (e.g. 140ns).
+  state.counters["per_eval"] = benchmark::Counter(static_cast<double>(kBudget),
+                                                  benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
+}
+
+void bm_plugin(benchmark::State& state) {
+  try {
+    PluginRun run;
+    for (auto _ : state) benchmark::DoNotOptimize(run());
+    report_per_eval(state);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
+void bm_hand(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(hand_run());
+  report_per_eval(state);
+}
+
+/// CPU time of this thread: unlike wall time it does not count the time the
+/// machine spends on other work, which matters on a shared build host.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void bm_ratio(benchmark::State& state) {
+  try {
+    PluginRun run;
+    double plugin_s = 0, hand_s = 0;
+    bool identical = true;
+    for (auto _ : state) {
+      const double t0 = thread_seconds();
+      const double a = run();
+      const double t1 = thread_seconds();
+      const double b = hand_run();
+      const double t2 = thread_seconds();
+      benchmark::DoNotOptimize(a);
+      benchmark::DoNotOptimize(b);
+      identical = identical && a == b;
+      plugin_s += t1 - t0;
+      hand_s += t2 - t1;
+    }
+    const double evals = static_cast<double>(state.iterations() * kBudget);
+    state.counters["plugin_ns"] = plugin_s / evals * 1e9;
+    state.counters["hand_ns"] = hand_s / evals * 1e9;
+    state.counters["ratio"] = plugin_s / hand_s;
+    state.counters["identical"] = identical ? 1.0 : 0.0;
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string family = "pso/sphere/d:" + std::to_string(kDim);
+  benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((family + "/hand").c_str(), bm_hand)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((family + "/ratio").c_str(), bm_ratio)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

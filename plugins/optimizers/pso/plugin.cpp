@@ -1,0 +1,67 @@
+// The PSO plugin library: the standard PSO and the two noise-resistant presets
+// of Pugh, Zhang & Martinoli (2005) as three components sharing one schema.
+// The presets differ only in their defaults, so a matrix may override any
+// parameter of any of them (pso_min with "aggregate": "median" is legal and
+// simply a PSO that re-evaluates with the median).
+#include "pso.hpp"
+
+#include <noisebench/plugin.hpp>
+
+#include <memory>
+#include <string>
+
+namespace noisebench::pso {
+
+Schema schema() {
+  Schema s;
+  s.add(Param::integer("swarm_size", 20, "number of particles N (the swarm is evaluated as one batch of N)")
+            .at_least(1)
+            .at_most(1000000));
+  s.add(Param::number("w", 0.6, "inertia: multiplies the whole velocity bracket v + pw r1 (p - x) + nw r2 (p_n - x)")
+            .at_least(0.0)
+            .at_most(1.0));
+  s.add(Param::number("pw", 2.0, "personal weight: pull towards the particle's own best").at_least(0.0).at_most(100.0));
+  s.add(Param::number("nw", 2.0, "neighbourhood weight: pull towards the best personal best of the neighbourhood")
+            .at_least(0.0)
+            .at_most(100.0));
+  s.add(Param::choice("topology", "ring", {"ring", "global", "von_neumann"},
+                      "neighbourhood: ring (k each side, by index), global (whole swarm), von_neumann (2-D torus)"));
+  s.add(Param::integer("neighbours", 1, "ring only: neighbours on each side of a particle (self always included)")
+            .at_least(1)
+            .at_most(1000000));
+  s.add(Param::number("v_init", 0.5,
+                      "initial velocities are uniform in +-(upper - lower) * v_init of the initialisation box")
+            .at_least(0.0)
+            .at_most(1.0));
+  s.add(Param::choice("boundary", "clamp_zero_velocity", {"clamp", "reflect", "clamp_zero_velocity"},
+                      "bounded problems: how a particle leaving the box is put back (unbounded problems: none)"));
+  s.add(Param::boolean("reevaluate", false,
+                       "re-evaluate every personal best each iteration (2N evaluations) and aggregate its history"));
+  s.add(Param::aggregate("aggregate", "mean",
+                         "with reevaluate: worst, best, mean, median or {\"power\": s} over a personal best's history"));
+  return s;
+}
+
+}  // namespace noisebench::pso
+
+namespace {
+
+noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
+  return [name = std::move(name)](const nlohmann::json& p) {
+    return std::make_unique<noisebench::pso::Pso>(name, p);
+  };
+}
+
+}  // namespace
+
+NOISEBENCH_PLUGIN(plugin) {
+  using noisebench::pso::schema;
+  plugin.optimizer("pso", "1.0.0", "standard PSO (Pugh et al. 2005): personal bests are never re-evaluated", schema(),
+                   factory("pso"));
+  plugin.optimizer("pso_min", "1.0.0",
+                   "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = worst",
+                   schema().with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}), factory("pso_min"));
+  plugin.optimizer("pso_avg", "1.0.0",
+                   "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
+                   schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}), factory("pso_avg"));
+}

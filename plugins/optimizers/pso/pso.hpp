@@ -1,0 +1,97 @@
+/// @file pso.hpp
+/// The PSO family: standard and noise-resistant particle swarm optimization.
+///
+/// Pugh, J., Zhang, Y. & Martinoli, A. (2005). "Particle swarm optimization
+/// for unsupervised robotic learning." IEEE Swarm Intelligence Symposium
+/// (SIS 2005), pp. 92-99.
+///
+/// For particle i and dimension j, with r1, r2 ~ U[0, 1] drawn afresh per
+/// particle and per dimension at every iteration:
+///
+///   v_ij <- w * ( v_ij + pw * r1 * (p_ij - x_ij) + nw * r2 * (p_n(i)j - x_ij) )
+///   x_ij <- x_ij + v_ij
+///
+/// w multiplies the whole bracket (the paper's form, not the more common
+/// w * v + c1 r1 (...) + c2 r2 (...)). p_i is particle i's personal best and
+/// n(i) the neighbour (self included, see topology.hpp) whose personal best has
+/// the best believed value.
+///
+/// Standard PSO evaluates the N positions as one batch per iteration and
+/// replaces p_i when the observed value of x_i beats p_i's stored believed
+/// value; believed values are never refreshed. The noise-resistant variant
+/// (`reevaluate`: PSOmin with `worst`, PSOavg with `mean`) also evaluates the
+/// N personal bests every iteration (a second batch) and sets each believed
+/// value to the aggregate of every evaluation of that point since it became
+/// the personal best. Order within an iteration: move, evaluate positions,
+/// re-evaluate personal bests, compare and replace.
+///
+/// Departures from the paper, all documented in docs/pso.md: the boundary rule
+/// for bounded problems (the paper does not state one), the velocity
+/// initialisation range `v_init`, the extra topologies (global, von Neumann),
+/// aggregations beyond worst and mean, and the initial iteration counted as
+/// iteration 1 (it evaluates the initial positions, which become the personal
+/// bests; it costs N evaluations even with re-evaluation).
+#pragma once
+
+#include "topology.hpp"
+
+#include <noisebench/aggregation.hpp>
+#include <noisebench/optimizer.hpp>
+#include <noisebench/params.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace noisebench::pso {
+
+/// How positions are kept inside the bounds of a bounded problem.
+enum class Boundary {
+  clamp,                ///< clamp the position, keep the velocity
+  reflect,              ///< mirror the position at the wall, reverse that velocity component
+  clamp_zero_velocity,  ///< clamp the position and zero that velocity component
+};
+
+/// Parses "clamp", "reflect", "clamp_zero_velocity".
+Boundary parse_boundary(const std::string& s);
+
+/// Resolved parameters of one PSO instance.
+struct Settings {
+  int swarm_size = 20;
+  double w = 0.6;
+  double pw = 2.0;
+  double nw = 2.0;
+  Topology topology = Topology::ring;
+  int neighbours = 1;
+  double v_init = 0.5;
+  Boundary boundary = Boundary::clamp_zero_velocity;
+  bool reevaluate = false;
+  Aggregation aggregate = Aggregation::mean();
+
+  /// From parameters resolved against `schema()` (every field present).
+  static Settings from_json(const nlohmann::json& p);
+};
+
+/// The parameter schema shared by pso, pso_min and pso_avg (defaults: pso).
+Schema schema();
+
+/// One PSO instance (any member of the family).
+class Pso final : public Optimizer {
+ public:
+  /// `name` is the component name, used in messages.
+  Pso(std::string name, const nlohmann::json& params);
+
+  /// Refuses a problem without bounds and without an initialisation box, or
+  /// whose initialisation box is not finite and ordered.
+  void check(const ProblemInfo& info) const override;
+
+  OptimizerResult run(Objective& objective, RunContext& context) override;
+
+  const Settings& settings() const noexcept { return s_; }
+
+ private:
+  std::string name_;
+  Settings s_;
+};
+
+}  // namespace noisebench::pso
