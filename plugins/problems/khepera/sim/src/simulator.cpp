@@ -29,9 +29,13 @@ std::string show(double v) {
 inline Vec2 turn_vector(double a) noexcept {
   if (std::abs(a) >= 0.1) return {std::cos(a), std::sin(a)};
   const double a2 = a * a;
-  // Truncation errors below a^12 / 12! and a^11 / 11!: < 1e-19 for |a| < 0.1.
-  const double c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0))));
-  const double s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+  // Horner form with reciprocal constants (a division by 12.0 is not turned
+  // into a multiplication without -ffast-math). Truncation errors below
+  // a^12 / 12! and a^11 / 11!: < 1e-19 for |a| < 0.1.
+  constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k56 = 1.0 / 56, k90 = 1.0 / 90;
+  constexpr double k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42, k72 = 1.0 / 72;
+  const double c = 1.0 - a2 * k2 * (1.0 - a2 * k12 * (1.0 - a2 * k30 * (1.0 - a2 * k56 * (1.0 - a2 * k90))));
+  const double s = a * (1.0 - a2 * k6 * (1.0 - a2 * k20 * (1.0 - a2 * k42 * (1.0 - a2 * k72))));
   return {c, s};
 }
 
@@ -108,6 +112,17 @@ Simulator::Simulator(const SimConfig& config, std::size_t robots)
     }
   }
   reach_ = mount_radius + range_;
+  for (std::size_t s = 0; s < kSensorCount; ++s) {
+    mount_x_[s] = kSensorLayout[s].position.x;
+    mount_y_[s] = kSensorLayout[s].position.y;
+    const double a = kSensorLayout[s].heading_deg * std::numbers::pi / 180.0;
+    ray_x_[s] = std::cos(a);
+    ray_y_[s] = std::sin(a);
+  }
+  inv_range_ = 1.0 / range_;
+  // A robot travels at most v_max (1 + slip) control_period in a step and is
+  // pushed back by walls by no more than that: twice it, plus a margin.
+  wall_slack_ = 2.0 * config_.v_max * (1.0 + config_.slip) * config_.control_period + 1e-3;
   enki_raw0_ = config_.enki.m * (config_.enki.c - config_.enki.x0 * config_.enki.x0) / config_.enki.c;
   set_robot_count(robots);
 }
@@ -168,7 +183,7 @@ void Simulator::place_randomly(Rng& rng) {
 
 double Simulator::response(double distance) const noexcept {
   if (!(distance < range_)) return 0.0;
-  if (config_.sensor_model == SensorModel::linear) return 1.0 - distance / range_;
+  if (config_.sensor_model == SensorModel::linear) return 1.0 - distance * inv_range_;
   // raw(x) / raw(0) with x in cm simplifies to c / (x^2 - 2 x0 x + c).
   const double x = 100.0 * distance;
   const EnkiSensor& e = config_.enki;
@@ -177,8 +192,35 @@ double Simulator::response(double distance) const noexcept {
 
 void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept {
   const Body& b = bodies_[i];
-  const int per = rays_per_sensor_;
-  const std::size_t rays = kSensorCount * static_cast<std::size_t>(per);
+  const double r = config_.robot_radius;
+  const auto walls = arena_.walls();
+
+  // Only walls whose line is nearer than reach_ to the centre, and robots
+  // nearer than reach_ + r, can be seen by any sensor. Most steps of a good
+  // controller see nothing at all: then no ray is cast.
+  std::array<std::uint8_t, Arena::kMaxWalls> seen_walls;
+  std::size_t wall_count = 0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (walls[w].signed_distance(b.position) < reach_) seen_walls[wall_count++] = static_cast<std::uint8_t>(w);
+  }
+  const double see2 = (reach_ + r) * (reach_ + r);
+  bool robot_near = false;
+  for (std::size_t j = 0; j < bodies_.size() && !robot_near; ++j) {
+    const Vec2 d = bodies_[j].position - b.position;
+    robot_near = j != i && dot(d, d) < see2;
+  }
+  if (wall_count == 0 && !robot_near) {
+    out.fill(0.0);
+    return;
+  }
+
+  if (rays_per_sensor_ == 1) {
+    read_linear(b, seen_walls.data(), wall_count, robot_near ? i : bodies_.size(), out);
+    return;
+  }
+
+  const auto per = static_cast<std::size_t>(rays_per_sensor_);
+  const std::size_t rays = kSensorCount * per;
   std::array<Vec2, kSensorCount> origin;
   std::array<Vec2, 3 * kSensorCount> dir;
   std::array<double, kSensorCount> dist;
@@ -187,38 +229,81 @@ void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept 
   for (std::size_t k = 0; k < rays; ++k) dir[k] = rotate(ray_dirs_[k], b.heading);
 
   // Walls as half-planes: the robot is inside the convex arena, so a ray's
-  // first wall is the nearest line it crosses going outwards. A wall whose
-  // line is farther than reach_ from the centre cannot be seen by any sensor.
-  for (const Wall& w : arena_.walls()) {
-    if (w.signed_distance(b.position) >= reach_) continue;
-    for (std::size_t k = 0; k < rays; ++k) {
-      const std::size_t s = k / static_cast<std::size_t>(per);
+  // first wall is the nearest line it crosses going outwards. A ray that
+  // would meet a line beyond the range is dropped before the division.
+  for (std::size_t n = 0; n < wall_count; ++n) {
+    const Wall& w = walls[seen_walls[n]];
+    for (std::size_t s = 0; s < kSensorCount; ++s) {
       const double sd = w.signed_distance(origin[s]);
-      double t;
       if (sd <= 0.0) {
-        t = 0.0;  // a mount on the rim may poke a hair past a touching wall
-      } else {
-        const double towards = -dot(w.normal, dir[k]);
-        if (towards <= 0.0) continue;
-        t = sd / towards;
+        dist[s] = 0.0;  // a mount on the rim may poke a hair past a touching wall
+        continue;
       }
-      dist[s] = std::min(dist[s], t);
+      for (std::size_t k = s * per; k < (s + 1) * per; ++k) {
+        const double towards = -dot(w.normal, dir[k]);
+        if (sd >= range_ * towards) continue;  // parallel, away, or out of range
+        dist[s] = std::min(dist[s], sd / towards);
+      }
     }
   }
 
-  const double r = config_.robot_radius;
-  const double see2 = (reach_ + r) * (reach_ + r);
-  for (std::size_t j = 0; j < bodies_.size(); ++j) {
-    if (j == i) continue;
-    const Vec2 d = bodies_[j].position - b.position;
-    if (dot(d, d) >= see2) continue;
-    for (std::size_t k = 0; k < rays; ++k) {
-      const std::size_t s = k / static_cast<std::size_t>(per);
-      dist[s] = std::min(dist[s], ray_disc_distance(origin[s], dir[k], bodies_[j].position, r));
+  if (robot_near) {
+    for (std::size_t j = 0; j < bodies_.size(); ++j) {
+      if (j == i) continue;
+      const Vec2 d = bodies_[j].position - b.position;
+      if (dot(d, d) >= see2) continue;
+      for (std::size_t s = 0; s < kSensorCount; ++s) {
+        for (std::size_t k = s * per; k < (s + 1) * per; ++k) {
+          dist[s] = std::min(dist[s], ray_disc_distance(origin[s], dir[k], bodies_[j].position, r));
+        }
+      }
     }
   }
 
   for (std::size_t s = 0; s < kSensorCount; ++s) out[s] = response(dist[s]);
+}
+
+void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::size_t wall_count, std::size_t self,
+                            SensorReadings& out) const noexcept {
+  // One ray per sensor, written as branch-free loops over the eight sensors
+  // (structure of arrays) so that the compiler vectorises them: this is the
+  // hot path of every evaluation with the default sensor model.
+  alignas(16) std::array<double, kSensorCount> ox, oy, dx, dy, dist;
+  const double px = b.position.x, py = b.position.y, hx = b.heading.x, hy = b.heading.y;
+  for (std::size_t s = 0; s < kSensorCount; ++s) {
+    ox[s] = px + hx * mount_x_[s] - hy * mount_y_[s];
+    oy[s] = py + hy * mount_x_[s] + hx * mount_y_[s];
+    dx[s] = hx * ray_x_[s] - hy * ray_y_[s];
+    dy[s] = hy * ray_x_[s] + hx * ray_y_[s];
+    dist[s] = range_;  // "nothing nearer than the range": reads 0
+  }
+  const auto walls = arena_.walls();
+  for (std::size_t n = 0; n < wall_count; ++n) {
+    const Wall& w = walls[seen_walls[n]];
+    const double nx = w.normal.x, ny = w.normal.y, off = w.offset;
+    for (std::size_t s = 0; s < kSensorCount; ++s) {
+      const double sd = nx * ox[s] + ny * oy[s] - off;
+      const double towards = -(nx * dx[s] + ny * dy[s]);
+      // A mount poking a hair past a touching wall reads contact; a ray
+      // parallel to or leaving the wall's line never meets it.
+      const double t = sd <= 0.0 ? 0.0 : (towards > 0.0 ? sd / towards : kNoHit);
+      dist[s] = std::min(dist[s], t);
+    }
+  }
+  if (self < bodies_.size()) {
+    const double r = config_.robot_radius;
+    const double see2 = (reach_ + r) * (reach_ + r);
+    for (std::size_t j = 0; j < bodies_.size(); ++j) {
+      if (j == self) continue;
+      const Vec2 d = bodies_[j].position - b.position;
+      if (dot(d, d) >= see2) continue;
+      for (std::size_t s = 0; s < kSensorCount; ++s) {
+        dist[s] = std::min(dist[s], ray_disc_distance({ox[s], oy[s]}, {dx[s], dy[s]}, bodies_[j].position, r));
+      }
+    }
+  }
+  // max(): range * (1 / range) may round a hair below 1; nothing seen must read exactly 0.
+  for (std::size_t s = 0; s < kSensorCount; ++s) out[s] = std::max(0.0, 1.0 - dist[s] * inv_range_);
 }
 
 void Simulator::add_noise(SensorReadings& r, Rng& rng) const noexcept {
@@ -287,6 +372,15 @@ void Simulator::move(Rng& rng) noexcept {
     b.advance = 0.5 * (left + right) * dt;
     b.half_turn = turn_vector(0.5 * omega * dt);
   }
+  const double near = config_.robot_radius + wall_slack_;
+  for (Body& b : bodies_) {
+    b.near_count = 0;
+    const auto walls = arena_.walls();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (walls[w].signed_distance(b.position) < near) b.near_walls[b.near_count++] = static_cast<std::uint8_t>(w);
+    }
+  }
+  bool all_walls = false;
   for (int k = 0; k < config_.substeps; ++k) {
     for (Body& b : bodies_) {
       // Midpoint rule: advance along the heading half-way through the turn.
@@ -294,18 +388,31 @@ void Simulator::move(Rng& rng) noexcept {
       b.position += mid * b.advance;
       b.heading = rotate(mid, b.half_turn);
     }
-    resolve_collisions();
+    all_walls = resolve(all_walls);
   }
   // One Newton step back to unit length stops rounding drift of the heading.
   for (Body& b : bodies_) b.heading = b.heading * (0.5 * (3.0 - dot(b.heading, b.heading)));
 }
 
-void Simulator::resolve_collisions() noexcept {
+void Simulator::resolve_collisions() noexcept { resolve(true); }
+
+bool Simulator::resolve(bool all_walls) noexcept {
   const double r = config_.robot_radius;
   const double min_d = 2.0 * r;
   // Overlaps below ~1e-10 r are rounding, not contact: do not iterate on them.
   const double min_d2 = min_d * min_d * (1.0 - 1e-10);
   const std::size_t n = bodies_.size();
+  const auto walls = arena_.walls();
+  if (n == 1 && !all_walls) {
+    // Alone: only the walls, and only those near enough to be touched.
+    Body& b = bodies_[0];
+    for (std::size_t k = 0; k < b.near_count; ++k) {
+      const Wall& w = walls[b.near_walls[k]];
+      const double sd = w.signed_distance(b.position);
+      if (sd < r) b.position += w.normal * (r - sd);
+    }
+    return false;
+  }
   for (int iteration = 0; iteration < kCollisionIterations; ++iteration) {
     bool pushed = false;
     for (std::size_t i = 0; i + 1 < n; ++i) {
@@ -321,16 +428,22 @@ void Simulator::resolve_collisions() noexcept {
         pushed = true;
       }
     }
+    // A robot pushed by another may travel farther than its near-wall list
+    // allows for: from the first push on, check every wall.
+    all_walls = all_walls || pushed;
     // Adjacent walls of the octagon meet at 135 degrees: pushing out of one
     // never pushes into its neighbour, so one pass over the walls suffices.
     for (Body& b : bodies_) {
-      for (const Wall& w : arena_.walls()) {
+      const std::size_t count = all_walls ? walls.size() : b.near_count;
+      for (std::size_t k = 0; k < count; ++k) {
+        const Wall& w = walls[all_walls ? k : b.near_walls[k]];
         const double sd = w.signed_distance(b.position);
         if (sd < r) b.position += w.normal * (r - sd);
       }
     }
     if (!pushed) break;
   }
+  return all_walls;
 }
 
 void Simulator::reset_fitness() noexcept {

@@ -49,6 +49,11 @@ class Controller {
   virtual void reset() noexcept {}
   /// The wheel command for this step's readings. Must not allocate.
   virtual WheelCommand act(const SensorReadings& readings) noexcept = 0;
+
+ protected:
+  Controller() = default;
+  Controller(const Controller&) = default;
+  Controller& operator=(const Controller&) = default;
 };
 
 /// The 22-weight recurrent network of KHEPERA.md ("Controller").

@@ -214,6 +214,9 @@ class Simulator {
     WheelCommand command;
     Vec2 half_turn{1.0, 0.0};  // rotation by half a sub-step's turn
     double advance = 0.0;      // distance per sub-step
+    // Walls this robot may touch during the current control step.
+    std::array<std::uint8_t, Arena::kMaxWalls> near_walls{};
+    std::uint8_t near_count = 0;
     // Fitness accumulators.
     double sum_speed = 0.0, sum_turn = 0.0, sum_step_fitness = 0.0;
     SensorReadings sum_readings{};
@@ -222,16 +225,23 @@ class Simulator {
   double response(double distance) const noexcept;
   void add_noise(SensorReadings& r, Rng& rng) const noexcept;
   void accumulate(Body& b) const noexcept;
+  void read_linear(const Body& b, const std::uint8_t* seen_walls, std::size_t wall_count, std::size_t self,
+                   SensorReadings& out) const noexcept;
   void move(Rng& rng) noexcept;  // one control step with each body's command
+  bool resolve(bool all_walls) noexcept;
 
   SimConfig config_;
   Arena arena_;
   std::vector<Body> bodies_;
   // Ray directions in the robot frame, rays_per_sensor_ per sensor.
   std::array<Vec2, 3 * kSensorCount> ray_dirs_{};
+  // The same for the linear model's single rays, and the mounts, as arrays.
+  std::array<double, kSensorCount> mount_x_{}, mount_y_{}, ray_x_{}, ray_y_{};
   int rays_per_sensor_ = 1;
   double range_ = 0.05;     // of the selected model
+  double inv_range_ = 20.0;
   double reach_ = 0.0;      // farthest a sensor can see from the robot centre
+  double wall_slack_ = 0.0; // more than a robot can travel in a control step
   double enki_raw0_ = 1.0;  // raw(0) of the enki model
   int steps_ = 0;           // since reset_fitness
   std::uint64_t episodes_ = 0;

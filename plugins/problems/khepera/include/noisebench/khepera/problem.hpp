@@ -1,0 +1,134 @@
+/// @file problem.hpp
+/// The `khepera` problem: learning obstacle avoidance for a Khepera robot.
+///
+/// A noisebench Problem on top of the simulator (simulator.hpp). A candidate
+/// is the 22 weights of the learner's neural controller (order in
+/// controller.hpp, NeuralController); its value is the obstacle-avoidance
+/// fitness F = V (1 - sqrt(dV)) (1 - i) of one simulated episode, to be
+/// maximised, in [0, 1]. Every evaluation draws new random start poses, sensor
+/// noise and wheel slip from the Rng it is handed, so the problem is
+/// intrinsically stochastic and has no noise-free value (KHEPERA.md; Pugh,
+/// Zhang & Martinoli, SIS 2005, section on unsupervised robotic learning).
+/// It is unbounded (the paper does not bound the weights) with the
+/// initialisation box [-20, 20]^22.
+///
+/// Scenarios (parameter `scenario`):
+///  1. each candidate drives one robot alone in the arena;
+///  2. each candidate drives a learner next to a second robot driven by a
+///     fixed controller (`obstacle_controller`: the Braitenberg vehicle, or
+///     22 weights of a NeuralController), a moving obstacle; only the learner
+///     is scored;
+///  3. the batch is cut into consecutive groups of R = `robots` candidates,
+///     each group simulated as one episode with R robots sharing the arena,
+///     each robot scored on its own (the paper's "two robots learning
+///     together", generalised). When the batch size is not a multiple of R the
+///     last episode's spare robots drive the `obstacle_controller` (fillers)
+///     and are not scored, so every candidate meets R - 1 other robots.
+///
+/// Evaluate is allocation-free: the simulator and controllers are sized when
+/// the problem is built. One problem object is used by one thread at a time.
+///
+/// Example:
+///   Khepera problem({{"scenario", 3}, {"robots", 2}});
+///   Eigen::MatrixXd x = Eigen::MatrixXd::Random(22, 60) * 20;
+///   Eigen::VectorXd f(60);
+///   problem.evaluate(x, f, rng);   // 30 episodes of two robots
+#pragma once
+
+#include <noisebench/khepera/controller.hpp>
+#include <noisebench/khepera/simulator.hpp>
+#include <noisebench/params.hpp>
+#include <noisebench/problem.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace noisebench::khepera {
+
+/// The `khepera` component's parameter schema: every number of KHEPERA.md
+/// with its default (see docs/khepera.md for the list).
+Schema khepera_schema();
+
+/// The problem's settings after validation.
+struct KheperaSettings {
+  int scenario = 1;
+  std::size_t robots = 2;      ///< per episode in scenario 3
+  int steps = 240;
+  SimConfig sim;
+  double init_half_width = 20.0;
+  double initial_output = 0.5; ///< neurons' previous output at the start of an episode
+  /// Obstacle (scenario 2) and filler (scenario 3) controller: Braitenberg,
+  /// or a NeuralController with `obstacle_weights`.
+  bool obstacle_braitenberg = true;
+  std::array<double, NeuralController::kWeightCount> obstacle_weights{};
+
+  /// Resolves `params` against khepera_schema() (defaults filled in) and
+  /// checks the rules across parameters. Throws ParameterError
+  /// "khepera: <field> must <rule>, got <value>".
+  static KheperaSettings from_json(const nlohmann::json& params);
+};
+
+/// The Khepera obstacle-avoidance problem (22-D, maximise, stochastic).
+class Khepera final : public Problem {
+ public:
+  /// Dimension of a candidate.
+  static constexpr int kDimension = static_cast<int>(NeuralController::kWeightCount);
+
+  /// Builds the problem from parameters (resolved or not; missing ones take
+  /// their defaults). Throws ParameterError for bad parameters.
+  explicit Khepera(const nlohmann::json& params);
+
+  ProblemInfo info() const override;
+
+  /// One episode per candidate (scenarios 1, 2) or per R candidates
+  /// (scenario 3); `out[c]` is candidate c's fitness. Throws EvaluationError
+  /// when `x` does not have 22 rows, `out` has the wrong size or a weight is
+  /// not finite.
+  void evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) override;
+
+  /// Simulates the episode that evaluating `x` alone (a batch of one) would,
+  /// and writes its trajectory to `path` as JSON (format: trajectory()).
+  /// Throws EvaluationError when the file cannot be written.
+  void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override;
+
+  /// The trajectory of one evaluation of `x` as JSON:
+  ///   { "format": "noisebench-khepera-trajectory", "version": 1,
+  ///     "scenario", "steps", "control_period", "v_max", "robot_radius",
+  ///     "wheel_base", "sensor_model", "sensor_range", "fitness_variant",
+  ///     "arena": {"size", "corner", "walls": [[ax, ay, bx, by], ...]},
+  ///     "sensor_layout": [{"x", "y", "heading_deg"}, ...],      (robot frame, 8)
+  ///     "robots": [ { "index", "role": "candidate" | "obstacle" | "filler",
+  ///                   "scored", "weights": [22] (candidate only),
+  ///                   "fitness": {"fitness", "speed", "turn", "proximity"},
+  ///                   "x": [steps + 1], "y": [steps + 1], "heading": [steps + 1],
+  ///                   "sensors": [steps][8], "wheels": [steps][2] } ] }
+  /// Positions in m; headings in radians; entry 0 of x/y/heading is the start
+  /// pose and entry t + 1 the pose after step t; sensors[t] are the noisy
+  /// readings step t acted on; wheels[t] the commanded (left, right) speeds
+  /// in m/s, before slip.
+  nlohmann::json trajectory(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng);
+
+  /// Episodes simulated so far (scenario 3: one per group of R candidates).
+  std::uint64_t episodes() const noexcept { return sim_.episodes(); }
+  /// Robots in one episode: 1, 2, or R.
+  std::size_t robots_per_episode() const noexcept { return sim_.robot_count(); }
+  const KheperaSettings& settings() const noexcept { return settings_; }
+
+ private:
+  void load(std::size_t slot, const double* weights) noexcept;
+  void use_filler(std::size_t slot) noexcept;
+
+  KheperaSettings settings_;
+  Simulator sim_;
+  std::unique_ptr<Controller> obstacle_;        // scenario 2 obstacle / scenario 3 filler
+  std::vector<NeuralController> learners_;      // one per robot slot
+  std::vector<Controller*> drivers_;            // what drives each robot this episode
+  std::vector<FitnessTerms> terms_;
+};
+
+}  // namespace noisebench::khepera

@@ -1,0 +1,406 @@
+// Tests of the Khepera simulator library: geometry, sensors, kinematics,
+// collisions and the fitness of reference controllers.
+#include <noisebench/khepera/controller.hpp>
+#include <noisebench/khepera/geometry.hpp>
+#include <noisebench/khepera/simulator.hpp>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace nk = noisebench::khepera;
+using nk::Vec2;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A configuration without randomness: no slip, no sensor noise.
+nk::SimConfig quiet() {
+  nk::SimConfig c;
+  c.slip = 0.0;
+  c.sensor_noise = 0.0;
+  c.enki.noise = 0.0;
+  return c;
+}
+
+// Drives with uniformly random wheel speeds, from its own stream.
+class RandomDriver final : public nk::Controller {
+ public:
+  explicit RandomDriver(std::uint64_t seed) : rng_(seed) {}
+  nk::WheelCommand act(const nk::SensorReadings&) noexcept override {
+    return {rng_.uniform(-1.0, 1.0), rng_.uniform(-1.0, 1.0)};
+  }
+
+ private:
+  noisebench::Rng rng_;
+};
+
+double mean_fitness(nk::Simulator& sim, nk::Controller& c, int episodes, std::uint64_t seed) {
+  noisebench::Rng rng(seed);
+  nk::Controller* drivers[] = {&c};
+  std::array<nk::FitnessTerms, 1> f;
+  double sum = 0.0;
+  for (int e = 0; e < episodes; ++e) {
+    sim.run_episode(drivers, 240, rng, f);
+    sum += f[0].fitness;
+  }
+  return sum / episodes;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- geometry
+
+TEST(KheperaGeometry, RaySegmentHandComputed) {
+  EXPECT_DOUBLE_EQ(nk::ray_segment_distance({0.5, 0.5}, {0, -1}, {0, 0}, {1, 0}), 0.5);
+  const double s = 1.0 / std::sqrt(2.0);
+  // Diagonal ray onto the anti-diagonal segment: hits (0.5, 0.5).
+  EXPECT_NEAR(nk::ray_segment_distance({0, 0}, {s, s}, {1, 0}, {0, 1}), std::sqrt(0.5), 1e-15);
+  // Oblique: from (0.2, 0.3) at -45 degrees onto y = 0: 0.3 sqrt(2).
+  EXPECT_NEAR(nk::ray_segment_distance({0.2, 0.3}, {s, -s}, {0, 0}, {1, 0}), 0.3 * std::sqrt(2.0), 1e-15);
+  // Origin on the segment.
+  EXPECT_DOUBLE_EQ(nk::ray_segment_distance({0.3, 0.0}, {0, -1}, {0, 0}, {1, 0}), 0.0);
+  // Misses: pointing away, past the end, parallel.
+  EXPECT_EQ(nk::ray_segment_distance({0.5, 0.5}, {0, 1}, {0, 0}, {1, 0}), nk::kNoHit);
+  EXPECT_EQ(nk::ray_segment_distance({1.5, 0.5}, {0, -1}, {0, 0}, {1, 0}), nk::kNoHit);
+  EXPECT_EQ(nk::ray_segment_distance({0.0, 0.5}, {1, 0}, {0, 0}, {1, 0}), nk::kNoHit);
+}
+
+TEST(KheperaGeometry, RayDiscHandComputed) {
+  EXPECT_NEAR(nk::ray_disc_distance({0, 0}, {1, 0}, {0.1, 0}, 0.03), 0.07, 1e-15);
+  // Off-centre: chord half-width sqrt(0.05^2 - 0.03^2) = 0.04.
+  EXPECT_NEAR(nk::ray_disc_distance({0, 0}, {1, 0}, {0.1, 0.03}, 0.05), 0.06, 1e-15);
+  // Inside the disc.
+  EXPECT_EQ(nk::ray_disc_distance({0.1, 0.01}, {1, 0}, {0.1, 0}, 0.03), 0.0);
+  // Passing beside it, and behind the origin.
+  EXPECT_EQ(nk::ray_disc_distance({0, 0}, {1, 0}, {0.1, 0.05}, 0.049), nk::kNoHit);
+  EXPECT_EQ(nk::ray_disc_distance({0, 0}, {-1, 0}, {0.1, 0}, 0.03), nk::kNoHit);
+}
+
+TEST(KheperaGeometry, ArenaIsTheCutSquare) {
+  const nk::Arena arena(1.0, 0.1);
+  ASSERT_EQ(arena.walls().size(), 8u);
+  // Centre: 0.5 from the sides; the diagonals are (0.5 + 0.5 - 0.1) / sqrt 2 away.
+  EXPECT_NEAR(arena.clearance({0.5, 0.5}), 0.5, 1e-15);
+  EXPECT_LT(arena.clearance({0.02, 0.02}), 0.0);  // inside a corner block
+  EXPECT_GT(arena.clearance({0.1, 0.1}), 0.0);
+  for (const nk::Wall& w : arena.walls()) EXPECT_NEAR(std::hypot(w.normal.x, w.normal.y), 1.0, 1e-15);
+  // Area of the octagon: 1 - 4 * 0.1^2 / 2.
+  EXPECT_NEAR(arena.inner_area(0.0), 0.98, 1e-12);
+  EXPECT_EQ(nk::Arena(1.0, 0.0).walls().size(), 4u);
+  EXPECT_THROW(nk::Arena(1.0, 0.5), std::invalid_argument);
+}
+
+// Each sensor, aimed straight at the bottom wall from 0, 2.5, 5 and 6 cm,
+// reads 1, 0.5, 0 and 0 (linear model, no noise).
+TEST(KheperaSensors, EachSensorReadsAWallAtKnownDistances) {
+  nk::Simulator sim(quiet(), 1);
+  const std::array<double, 4> distance{0.0, 0.025, 0.05, 0.06};
+  const std::array<double, 4> expected{1.0, 0.5, 0.0, 0.0};
+  for (std::size_t s = 0; s < nk::kSensorCount; ++s) {
+    const nk::SensorMount& m = nk::kSensorLayout[s];
+    // Heading that points sensor s along -y, towards the wall y = 0.
+    const double heading = -kPi / 2 - m.heading_deg * kPi / 180.0;
+    const Vec2 h{std::cos(heading), std::sin(heading)};
+    const Vec2 mount = nk::rotate(m.position, h);
+    for (std::size_t k = 0; k < distance.size(); ++k) {
+      sim.set_pose(0, {{0.5 - mount.x, distance[k] - mount.y}, heading});
+      nk::SensorReadings r;
+      sim.read_sensors(0, r);
+      EXPECT_NEAR(r[s], expected[k], 1e-9) << "sensor " << s << " at " << distance[k] << " m";
+    }
+  }
+}
+
+TEST(KheperaSensors, SeesAnotherRobotAndNothingInTheOpen) {
+  nk::Simulator sim(quiet(), 2);
+  // Robot 0 at the centre facing +x; sensor 2's ray runs along y = 0.5075.
+  sim.set_pose(0, {{0.5, 0.5}, 0.0});
+  const Vec2 mount = nk::kSensorLayout[2].position;
+  const double r = sim.config().robot_radius;
+  // Put robot 1's nearest point on that ray 2.5 cm ahead of the mount.
+  sim.set_pose(1, {{0.5 + mount.x + 0.025 + r, 0.5 + mount.y}, kPi});
+  nk::SensorReadings seen;
+  sim.read_sensors(0, seen);
+  EXPECT_NEAR(seen[2], 0.5, 1e-9);
+  EXPECT_EQ(seen[6], 0.0);  // the back sensors see nothing
+  // Alone at the centre nothing is within 5 cm.
+  sim.set_pose(1, {{0.2, 0.8}, 0.0});
+  sim.read_sensors(0, seen);
+  for (double v : seen) EXPECT_EQ(v, 0.0);
+}
+
+TEST(KheperaSensors, EnkiModelFallsOffWithDistance) {
+  nk::SimConfig c = quiet();
+  c.sensor_model = nk::SensorModel::enki;
+  nk::Simulator sim(c, 1);
+  std::vector<double> readings;
+  for (double d : {0.0, 0.02, 0.05, 0.09, 0.11}) {
+    // Sensor 2 faces -y from d above the wall.
+    const double heading = -kPi / 2;
+    const Vec2 mount = nk::rotate(nk::kSensorLayout[2].position, {std::cos(heading), std::sin(heading)});
+    sim.set_pose(0, {{0.5 - mount.x, d - mount.y}, heading});
+    nk::SensorReadings r;
+    sim.read_sensors(0, r);
+    readings.push_back(r[2]);
+  }
+  EXPECT_NEAR(readings[0], 1.0, 1e-9);
+  // Central ray at 2 cm: c / (x^2 - 2 x0 x + c) with x = 2 (side rays are longer).
+  EXPECT_NEAR(readings[1], 7.0 / (4.0 + 3.6 + 7.0), 1e-9);
+  EXPECT_GT(readings[2], readings[3]);
+  EXPECT_GT(readings[3], 0.0);
+  EXPECT_EQ(readings[4], 0.0);  // beyond 10 cm
+}
+
+// ---------------------------------------------------------------- kinematics
+
+TEST(KheperaKinematics, EqualSpeedsDriveStraight) {
+  nk::Simulator sim(quiet(), 1);
+  noisebench::Rng rng(1);
+  const double heading = 0.3;
+  sim.set_pose(0, {{0.4, 0.4}, heading});
+  const std::array<nk::WheelCommand, 1> half{{{0.5, 0.5}}};
+  const double per_step = 0.5 * 0.08 * 0.128;  // 5.12 mm
+  for (int t = 1; t <= 10; ++t) {
+    sim.drive(half, rng);
+    const nk::Pose p = sim.pose(0);
+    EXPECT_NEAR(p.position.x, 0.4 + t * per_step * std::cos(heading), 1e-13);
+    EXPECT_NEAR(p.position.y, 0.4 + t * per_step * std::sin(heading), 1e-13);
+    EXPECT_NEAR(p.heading, heading, 1e-13);
+  }
+}
+
+TEST(KheperaKinematics, OppositeSpeedsTurnInPlace) {
+  nk::Simulator sim(quiet(), 1);
+  noisebench::Rng rng(1);
+  sim.set_pose(0, {{0.5, 0.5}, 0.0});
+  // Right wheel forward: counter-clockwise at 2 v / wheel_base.
+  const std::array<nk::WheelCommand, 1> turn{{{-0.5, 0.5}}};
+  const double per_step = 2.0 * 0.5 * 0.08 / 0.052 * 0.128;
+  double expected = 0.0;
+  for (int t = 1; t <= 10; ++t) {
+    sim.drive(turn, rng);
+    expected += per_step;
+    const nk::Pose p = sim.pose(0);
+    EXPECT_NEAR(p.position.x, 0.5, 1e-15);
+    EXPECT_NEAR(p.position.y, 0.5, 1e-15);
+    EXPECT_NEAR(std::remainder(p.heading - expected, 2 * kPi), 0.0, 1e-12);
+  }
+}
+
+TEST(KheperaKinematics, SlipStaysWithinItsSpread) {
+  nk::SimConfig c = quiet();
+  c.slip = 0.1;
+  nk::Simulator sim(c, 1);
+  noisebench::Rng rng(3);
+  const std::array<nk::WheelCommand, 1> full{{{1.0, 1.0}}};
+  const double nominal = 0.08 * 0.128;
+  double min_d = 1.0, max_d = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    sim.set_pose(0, {{0.3, 0.5}, 0.0});
+    sim.drive(full, rng);
+    const nk::Pose p = sim.pose(0);
+    const double d = std::hypot(p.position.x - 0.3, p.position.y - 0.5);
+    min_d = std::min(min_d, d);
+    max_d = std::max(max_d, d);
+  }
+  EXPECT_GE(min_d, 0.9 * nominal * (1 - 1e-9));
+  EXPECT_LE(max_d, 1.1 * nominal * (1 + 1e-9));
+  EXPECT_LT(min_d, 0.95 * nominal);  // the spread is used
+  EXPECT_GT(max_d, 1.05 * nominal);
+}
+
+// ---------------------------------------------------------------- collisions
+
+TEST(KheperaCollisions, RandomDrivingKeepsRobotsApartAndInside) {
+  nk::SimConfig c;  // slip on
+  nk::Simulator sim(c, 6);
+  noisebench::Rng rng(11), drive(12);
+  sim.place_randomly(rng);
+  const double r = c.robot_radius;
+  std::array<nk::WheelCommand, 6> commands;
+  double worst_overlap = 0.0, worst_wall = 0.0;
+  for (int step = 0; step < 10000; ++step) {
+    for (auto& cmd : commands) cmd = {drive.uniform(-1.0, 1.0), drive.uniform(-1.0, 1.0)};
+    sim.drive(commands, rng);
+    for (std::size_t i = 0; i < 6; ++i) {
+      const Vec2 pi = sim.pose(i).position;
+      worst_wall = std::max(worst_wall, r - sim.arena().clearance(pi));
+      for (std::size_t j = i + 1; j < 6; ++j) {
+        const Vec2 pj = sim.pose(j).position;
+        worst_overlap = std::max(worst_overlap, 2 * r - std::hypot(pi.x - pj.x, pi.y - pj.y));
+      }
+    }
+  }
+  EXPECT_LE(worst_wall, 1e-12) << "a robot left the arena";
+  EXPECT_LE(worst_overlap, 1e-6) << "two robots overlap";
+}
+
+TEST(KheperaCollisions, CrowdedArenaStaysConsistent) {
+  // Many robots driving straight into each other and the walls: jams in the
+  // corners, where the 16 collision passes leave small overlaps (measured
+  // below 0.4 mm); walls always win.
+  nk::Simulator sim(nk::SimConfig{}, 40);
+  noisebench::Rng rng(5);
+  sim.place_randomly(rng);
+  std::vector<nk::ConstantController> straight(40, nk::ConstantController(1.0, 1.0));
+  std::vector<nk::Controller*> drivers;
+  for (auto& s : straight) drivers.push_back(&s);
+  for (int step = 0; step < 500; ++step) sim.step(drivers, rng);
+  const double r = sim.config().robot_radius;
+  for (std::size_t i = 0; i < 40; ++i) {
+    EXPECT_GE(sim.arena().clearance(sim.pose(i).position), r - 1e-12);
+    for (std::size_t j = i + 1; j < 40; ++j) {
+      const Vec2 d = sim.pose(i).position - sim.pose(j).position;
+      EXPECT_GE(nk::norm(d), 2 * r - 1e-3);
+    }
+  }
+}
+
+TEST(KheperaCollisions, RandomPlacementRespectsClearance) {
+  nk::Simulator sim(nk::SimConfig{}, 10);
+  noisebench::Rng rng(8);
+  const double r = sim.config().robot_radius;
+  for (int e = 0; e < 200; ++e) {
+    sim.place_randomly(rng);
+    for (std::size_t i = 0; i < 10; ++i) {
+      EXPECT_GE(sim.arena().clearance(sim.pose(i).position), r + 0.005);
+      for (std::size_t j = i + 1; j < 10; ++j) {
+        EXPECT_GE(nk::norm(sim.pose(i).position - sim.pose(j).position), 2 * r);
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------- controllers and fitness
+
+TEST(KheperaController, WeightOrderDrivesTheDocumentedWheels) {
+  nk::NeuralController net;
+  std::array<double, 22> w{};
+  w[8] = 20.0;    // left bias
+  w[19] = -20.0;  // right bias
+  net.set_weights(w.data());
+  nk::SensorReadings nothing{};
+  nk::WheelCommand c = net.act(nothing);
+  EXPECT_NEAR(c.left, 1.0, 1e-8);
+  EXPECT_NEAR(c.right, -1.0, 1e-8);
+  // Sensor 2 feeds the right neuron through index 11 + 2.
+  w = {};
+  w[13] = 40.0;
+  w[19] = -20.0;
+  net.set_weights(w.data());
+  nk::SensorReadings front{};
+  front[2] = 1.0;
+  c = net.act(front);
+  EXPECT_NEAR(c.left, 0.0, 1e-12);  // a_L = 0: y = 0.5
+  EXPECT_NEAR(c.right, 1.0, 1e-8);
+  // Recurrent weight of the left neuron (index 9) sees y_L(t-1) = 0.5 after a reset.
+  w = {};
+  w[9] = 2.0;
+  net.set_weights(w.data());
+  net.reset();
+  c = net.act(nothing);
+  EXPECT_NEAR(c.left, 2.0 / (1.0 + std::exp(-1.0)) - 1.0, 1e-12);
+  EXPECT_NEAR(c.right, 0.0, 1e-12);
+}
+
+TEST(KheperaController, BraitenbergDefaults) {
+  nk::BraitenbergController b;
+  nk::SensorReadings nothing{};
+  const nk::WheelCommand free = b.act(nothing);
+  EXPECT_EQ(free.left, 1.0);
+  EXPECT_EQ(free.right, 1.0);
+  nk::SensorReadings front_left{};
+  front_left[1] = 1.0;
+  front_left[2] = 1.0;
+  const nk::WheelCommand away = b.act(front_left);
+  EXPECT_GT(away.left, away.right);  // turns right, away from the obstacle
+}
+
+TEST(KheperaFitness, SpinningInPlaceScoresZero) {
+  nk::Simulator sim(nk::SimConfig{}, 1);
+  nk::ConstantController spin(1.0, -1.0);
+  EXPECT_NEAR(mean_fitness(sim, spin, 20, 1), 0.0, 1e-12);
+}
+
+TEST(KheperaFitness, ReferenceControllersRankAsExpected) {
+  nk::Simulator sim(nk::SimConfig{}, 1);
+  nk::BraitenbergController braitenberg;
+  nk::ConstantController straight(1.0, 1.0);
+  const double f_braitenberg = mean_fitness(sim, braitenberg, 200, 2);
+  const double f_straight = mean_fitness(sim, straight, 200, 3);
+
+  noisebench::Rng weights_rng(4);
+  nk::NeuralController net;
+  std::array<double, 22> w;
+  double f_random = 0.0;
+  const int nets = 300;
+  for (int k = 0; k < nets; ++k) {
+    for (double& x : w) x = weights_rng.uniform(-20.0, 20.0);
+    net.set_weights(w.data());
+    f_random += mean_fitness(sim, net, 1, 100 + k);
+  }
+  f_random /= nets;
+
+  RecordProperty("braitenberg", std::to_string(f_braitenberg));
+  RecordProperty("straight", std::to_string(f_straight));
+  RecordProperty("random", std::to_string(f_random));
+  std::printf("  mean fitness: braitenberg %.4f, straight %.4f, random nets %.4f\n", f_braitenberg, f_straight,
+              f_random);
+  EXPECT_GT(f_braitenberg, 0.5);
+  EXPECT_GT(f_braitenberg, 2.0 * f_random);
+  EXPECT_LT(f_straight, 0.6 * f_braitenberg);
+}
+
+TEST(KheperaFitness, PerStepVariantIsBoundedAndZeroForSpin) {
+  nk::SimConfig c;
+  c.fitness = nk::FitnessVariant::per_step;
+  nk::Simulator sim(c, 1);
+  nk::ConstantController spin(1.0, -1.0);
+  EXPECT_NEAR(mean_fitness(sim, spin, 5, 1), 0.0, 1e-12);
+  nk::BraitenbergController b;
+  const double f = mean_fitness(sim, b, 50, 2);
+  EXPECT_GT(f, 0.5);
+  EXPECT_LE(f, 1.0);
+}
+
+TEST(KheperaEpisodes, SameSeedSameFitnessAndCounted) {
+  nk::Simulator a(nk::SimConfig{}, 2), b(nk::SimConfig{}, 2);
+  RandomDriver da(1), db(1);
+  nk::BraitenbergController ba, bb;
+  nk::Controller* drivers_a[] = {&da, &ba};
+  nk::Controller* drivers_b[] = {&db, &bb};
+  noisebench::Rng ra(9), rb(9);
+  std::array<nk::FitnessTerms, 2> fa, fb;
+  for (int e = 0; e < 5; ++e) {
+    a.run_episode(drivers_a, 240, ra, fa);
+    b.run_episode(drivers_b, 240, rb, fb);
+    EXPECT_EQ(fa[0].fitness, fb[0].fitness);
+    EXPECT_EQ(fa[1].fitness, fb[1].fitness);
+  }
+  EXPECT_EQ(a.episodes(), 5u);
+}
+
+TEST(KheperaConfig, RejectsBadNumbers) {
+  nk::SimConfig c;
+  c.robot_radius = -1.0;
+  EXPECT_THROW(nk::Simulator::validate(c), std::invalid_argument);
+  c = {};
+  c.slip = 1.0;
+  EXPECT_THROW(nk::Simulator::validate(c), std::invalid_argument);
+  c = {};
+  c.robot_radius = 0.5;
+  try {
+    nk::Simulator::validate(c);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "robot_radius must leave room for a robot (2 (robot_radius + wall_clearance) < arena_size), got 0.5");
+  }
+  EXPECT_THROW(nk::Simulator(nk::SimConfig{}, 10000), std::invalid_argument);
+  EXPECT_GE(nk::Simulator::max_robots(nk::SimConfig{}), 50u);
+}
