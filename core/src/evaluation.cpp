@@ -24,7 +24,8 @@ void NoiseStack::push(std::unique_ptr<NoiseModel> model, std::string label, cons
 void NoiseStack::apply(const CandidatesRef& x, ValuesRef values, Rng& rng) {
   for (auto& layer : layers_) {
     layer.model->apply(x, values, rng);
-    check_finite(values, "noise '" + layer.label + "'");
+    // The message is built only on failure: this runs for every batch.
+    if (!values.allFinite()) check_finite(values, "noise '" + layer.label + "'");
   }
 }
 

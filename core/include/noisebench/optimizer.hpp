@@ -20,7 +20,7 @@ namespace noisebench {
 
 /// One iteration as the optimizer saw it.
 struct IterationReport {
-  std::int64_t iteration = 0;    ///< 1-based iteration (generation) number
+  std::int64_t iteration = 0;    ///< 0: the initial population; then 1, 2, ... per iteration (generation)
   std::int64_t evaluations = 0;  ///< evaluations used so far
   /// The current recommendation (e.g. the best believed personal best).
   Eigen::Ref<const Eigen::VectorXd> recommendation;

@@ -1,0 +1,102 @@
+// End-to-end: the real noisebench binary on small matrices.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace noisebench;
+using nlohmann::json;
+
+namespace {
+
+const char* kMatrix = R"({
+  "name": "e2e", "seed": 11, "runs": 3, "budget": {"evaluations": 300},
+  "problems": [{"plugin": "sphere", "params": {"dimension": 5}},
+               {"plugin": "griewank", "params": {"dimension": 5}}],
+  "noise": [{"plugin": "gaussian", "sweep": {"sigma": [0, 2]}}],
+  "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 10}}]
+})";
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+TEST(Run, WritesTheStoreAndPrintsTheSummary) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", kMatrix);
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("problem"), std::string::npos);
+  EXPECT_NE(r.out.find("gaussian(sigma=2)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3/3"), std::string::npos) << r.out;
+  const auto runs = test::runs_without_timing(dir / "out");
+  ASSERT_EQ(runs.size(), 2u * 2u * 3u);
+  for (const auto& j : runs) {
+    for (const char* f : {"problem", "noise", "optimizer", "run", "seed", "status", "evaluations", "value", "believed",
+                          "recommendation", "population_mean"}) {
+      EXPECT_TRUE(j.contains(f)) << f;
+    }
+    EXPECT_EQ(j.at("status"), "ok");
+    EXPECT_EQ(j.at("evaluations"), 300);
+    EXPECT_EQ(j.at("recommendation").size(), 5u);
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / j.at("trace").get<std::string>()));
+  }
+  // The noise-free value is what is scored: sphere's value is the squared norm of the recommendation.
+  const auto& first = runs.front();
+  double norm2 = 0;
+  for (double v : first.at("recommendation")) norm2 += v * v;
+  EXPECT_NEAR(first.at("value").get<double>(), norm2, 1e-9 * norm2);
+  const json manifest = json::parse(test::read_file(dir / "out" / "manifest.json"));
+  EXPECT_TRUE(manifest.contains("git_commit"));
+  EXPECT_TRUE(manifest.at("plugins").contains("sphere"));
+}
+
+TEST(Run, SameMatrixAndSeedGiveIdenticalResultsWhateverTheJobs) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", kMatrix);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "a") + " -q --jobs 1").exit_code, 0);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "b") + " -q --jobs 2").exit_code, 0);
+  EXPECT_EQ(test::runs_without_timing(dir / "a"), test::runs_without_timing(dir / "b"));
+  // Traces too.
+  EXPECT_EQ(test::read_file(dir / "a" / "traces" / "c0003_r0002.csv"),
+            test::read_file(dir / "b" / "traces" / "c0003_r0002.csv"));
+}
+
+TEST(Run, ResumeRunsExactlyTheMissingRuns) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", kMatrix);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "full") + " -q").exit_code, 0);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "part") + " -q").exit_code, 0);
+  // Keep 5 whole lines and a torn sixth, as a killed run would leave.
+  const std::string all = test::read_file(dir / "part" / "runs.jsonl");
+  std::size_t pos = 0;
+  for (int i = 0; i < 5; ++i) pos = all.find('\n', pos) + 1;
+  test::write_file(dir / "part" / "runs.jsonl", all.substr(0, pos) + all.substr(pos, 20));
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "part") + " -q --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(test::runs_without_timing(dir / "part"), test::runs_without_timing(dir / "full"));
+}
+
+TEST(Run, FailingRunsAreRecordedAndTheMatrixGoesOn) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({
+    "name": "faults", "runs": 2, "budget": {"evaluations": 50},
+    "problems": [{"label": "good", "plugin": "faulty"},
+                 {"label": "throws", "plugin": "faulty", "params": {"mode": "throw", "after": 20}},
+                 {"label": "nan", "plugin": "faulty", "params": {"mode": "nan", "after": 20}}],
+    "optimizers": [{"plugin": "random_search", "params": {"batch_size": 10}}]})");
+  const auto r = test::noisebench("--plugin-dir '" NOISEBENCH_TEST_FIXTURE_DIR "/faulty' run " + q(dir / "m.json") +
+                                  " --out " + q(dir / "out") + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const auto runs = test::runs_without_timing(dir / "out");
+  ASSERT_EQ(runs.size(), 6u);
+  for (const auto& j : runs) {
+    if (j.at("problem") == "good") {
+      EXPECT_EQ(j.at("status"), "ok");
+    } else {
+      EXPECT_EQ(j.at("status"), "failed");
+    }
+  }
+  EXPECT_EQ(runs[2].at("error"), "problem 'faulty': evaluate failed: faulty: evaluate threw on purpose");
+  EXPECT_EQ(runs[4].at("error"), "problem returned nan for candidate 0 of the batch");
+  EXPECT_NE(r.out.find("(2 failed)"), std::string::npos) << r.out;
+}
