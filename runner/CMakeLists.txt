@@ -18,9 +18,21 @@ target_link_libraries(noisebench PRIVATE noisebench::core noisebench::reports CL
 target_compile_definitions(noisebench PRIVATE
   NOISEBENCH_GIT_COMMIT="${NOISEBENCH_GIT_COMMIT}"
   NOISEBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# `run` under mpirun (src/distributed.cpp) uses the MPI C API. CMake finds
+# MPI's C component only in a project with the C language enabled; in a
+# C++-only configuration the CXX component gives the same headers and library.
+if(NOISEBENCH_WITH_MPI AND NOT MPI_C_FOUND)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 if(MPI_C_FOUND)
   target_link_libraries(noisebench PRIVATE MPI::MPI_C)
   target_compile_definitions(noisebench PRIVATE NOISEBENCH_HAVE_MPI=1)
+  set_property(GLOBAL PROPERTY NOISEBENCH_RUNNER_HAS_MPI ON)
+elseif(MPI_CXX_FOUND)
+  target_link_libraries(noisebench PRIVATE MPI::MPI_CXX)
+  # The C API only: no deprecated C++ bindings.
+  target_compile_definitions(noisebench PRIVATE NOISEBENCH_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  set_property(GLOBAL PROPERTY NOISEBENCH_RUNNER_HAS_MPI ON)
 endif()
 set_target_properties(noisebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS noisebench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

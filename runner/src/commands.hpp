@@ -33,6 +33,7 @@ struct Globals {
 };
 
 void add_run_command(CLI::App& app, Globals& g);
+void add_merge_command(CLI::App& app, Globals& g);
 void add_validate_command(CLI::App& app, Globals& g);
 void add_list_command(CLI::App& app, Globals& g);
 void add_describe_command(CLI::App& app, Globals& g);

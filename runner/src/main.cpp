@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", g.quiet, "no progress output");
 
   add_run_command(app, g);
+  add_merge_command(app, g);
   add_validate_command(app, g);
   add_list_command(app, g);
   add_describe_command(app, g);

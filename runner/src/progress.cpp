@@ -1,3 +1,5 @@
+// Progress line: see progress.hpp. Rates count this invocation only, so a
+// resumed run shows its own speed rather than a diluted average.
 #include "progress.hpp"
 
 #include <fmt/format.h>
@@ -27,6 +29,15 @@ void Progress::done(bool ok, std::int64_t evaluations) {
   ++done_;
   if (!ok) ++failed_;
   evaluations_ += evaluations;
+  maybe_print();
+}
+
+void Progress::tick() {
+  std::lock_guard lock(mutex_);
+  maybe_print();
+}
+
+void Progress::maybe_print() {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
   if ((tty_ && since >= 0.2) || (!tty_ && since >= 5.0)) {

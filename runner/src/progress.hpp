@@ -14,11 +14,17 @@ class Progress {
   Progress(std::size_t total, std::size_t already, bool quiet);
   /// One run finished.
   void done(bool ok, std::int64_t evaluations);
+  /// Called while waiting: keeps the live line's clock and ETA moving when
+  /// runs are long.
+  void tick();
+  /// True when stderr is a terminal (a live line) rather than a file.
+  bool tty() const noexcept { return tty_; }
   /// Prints the final line.
   void finish();
 
  private:
   void print(bool final_line);
+  void maybe_print();
   std::mutex mutex_;
   std::size_t total_, already_, done_ = 0, failed_ = 0;
   std::int64_t evaluations_ = 0;

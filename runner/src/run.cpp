@@ -1,7 +1,12 @@
-// noisebench run: executes a matrix on a thread pool, appending each finished
-// run to the results store, and prints the summary table.
+// noisebench run: executes a matrix (or one shard of it) on a pool of threads
+// or of forked children (--isolate), appending each finished run to the
+// results store, and prints the summary table. Under an MPI launcher the same
+// command distributes the runs over the ranks (distributed.cpp).
 #include "commands.hpp"
+#include "executor.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
+#include "run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/execute.hpp>
@@ -14,27 +19,15 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <ctime>
 #include <fstream>
 #include <iostream>
-#include <thread>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace noisebench::cli {
-
-namespace {
-
-std::atomic<int> g_interrupts{0};
-
-extern "C" void on_sigint(int) {
-  // First Ctrl-C: finish the runs in flight and stop. Second: abandon them.
-  if (g_interrupts.fetch_add(1) >= 1) std::_Exit(kExitInterrupted);
-}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -45,6 +38,8 @@ std::string utc_now() {
   return buf;
 }
 
+namespace {
+
 std::string hostname() {
   char buf[256] = {0};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
@@ -52,6 +47,44 @@ std::string hostname() {
 }
 
 }  // namespace
+
+/// The single-process run: one driving thread hands runs to the executor,
+/// collects them and writes the store, so the store has a single writer.
+void run_single(const RunOptions& o, Globals& g) {
+  const auto reg = g.registry();
+  const Matrix m = Matrix::load(o.matrix, *reg);
+  const Shard shard = parse_shard(o.shard);
+  json manifest = make_manifest(*reg, g);
+  if (!o.shard.empty()) manifest["shard"] = o.shard;
+  ResultsStore store(output_dir(o, m), m, o.resume, manifest);
+
+  const std::vector<Task> todo = plan_runs(m, store, shard);
+  int jobs = o.jobs > 0 ? o.jobs : default_jobs(1);
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  const auto executor = make_executor(m, *reg, jobs, o.isolate);
+
+  Progress progress(m.run_count(), store.size(), g.quiet);
+  bool interrupted = false;
+  {
+    const InterruptGuard guard(progress.tty());
+    std::size_t next = 0;
+    std::vector<RunOutput> done;
+    for (;;) {
+      interrupted = interrupt_count() > 0;
+      while (!interrupted && next < todo.size() && executor->in_flight() < executor->capacity()) {
+        executor->submit(*todo[next].first, todo[next].second);
+        ++next;
+      }
+      if (executor->in_flight() == 0) break;
+      done.clear();
+      executor->collect(done, std::chrono::milliseconds(200));
+      for (auto& d : done) record_output(store, d, progress);
+      progress.tick();
+    }
+  }
+  progress.finish();
+  conclude(o, g, *reg, m, store, interrupted);
+}
 
 json make_manifest(const Registry& reg, const Globals& g) {
   json plugins = json::object();
@@ -71,90 +104,66 @@ json make_manifest(const Registry& reg, const Globals& g) {
           {"plugins", plugins}};
 }
 
-/// Prints the summary table of a store to stdout.
-void print_summary(const fs::path& dir) {
-  std::ifstream in(dir / "cells.json");
-  const json cells = json::parse(in);
-  const auto runs = ResultsStore::read_runs(dir);
-  std::cout << reports::summary_table(reports::summarize(cells, runs));
+void conclude([[maybe_unused]] const RunOptions& o, Globals& g, [[maybe_unused]] const Registry& registry,
+              const Matrix& m, const ResultsStore& store, bool interrupted) {
+  const fs::path out = store.dir();
+  if (!g.quiet) std::cerr << fmt::format("results in {}\n", out.string());
+  // One pass over the store for the summary and the exit code. The records
+  // are held for the summary's statistics; the recommendations are not.
+  auto runs = ResultsStore::read_runs(out);
+  bool any_failed = false;
+  for (auto& r : runs) {
+    any_failed = any_failed || r.status != "ok";
+    r.recommendation = {};
+  }
+  {
+    std::ifstream in(out / "cells.json");
+    const json cells = json::parse(in);
+    std::cout << reports::summary_table(reports::summarize(cells, runs));
+  }
+  runs = {};
+  if (interrupted) {
+    std::cerr << fmt::format("interrupted: {} of {} runs recorded; continue with --resume\n", store.size(),
+                             m.run_count());
+    g.exit_code = kExitInterrupted;
+    return;
+  }
+  if (any_failed) g.exit_code = kExitRunsFailed;
 }
 
 void add_run_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::string matrix;
-    std::string out;
-    bool resume = false;
-    int jobs = 0;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "run a matrix and write its results");
+  auto o = std::make_shared<RunOptions>();
+#if NOISEBENCH_HAVE_MPI
+  const char* description =
+      "run a matrix and write its results (under mpirun or srun: distributed over the MPI ranks)";
+#else
+  const char* description = "run a matrix and write its results";
+#endif
+  auto* cmd = app.add_subcommand("run", description);
   cmd->add_option("matrix", o->matrix, "matrix file (JSON)")->required();
   cmd->add_option("-o,--out", o->out, "results directory (default: results/<matrix name>)");
   cmd->add_flag("--resume", o->resume, "continue a results directory: run exactly the missing runs");
-  cmd->add_option("-j,--jobs", o->jobs, "parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("-j,--jobs", o->jobs, "parallel runs (default: all cores; under MPI, per rank: the cores shared "
+                                        "among the node's ranks)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--shard", o->shard, "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
+                                       "combine the stores with `noisebench merge`");
+  cmd->add_flag("--isolate", o->isolate, "run each run in its own process: a plugin that crashes fails only its run");
   cmd->callback([&g, o] {
-    const auto reg = g.registry();
-    const Matrix m = Matrix::load(o->matrix, *reg);
-    const fs::path out = o->out.empty() ? fs::path("results") / m.name : fs::path(o->out);
-    ResultsStore store(out, m, o->resume, make_manifest(*reg, g));
-
-    std::vector<std::pair<const Cell*, int>> todo;
-    for (const auto& c : m.cells) {
-      for (int r = 0; r < m.runs; ++r) {
-        if (!store.has(c.index, r)) todo.emplace_back(&c, r);
-      }
-    }
-    int jobs = o->jobs > 0 ? o->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
-
-    Progress progress(m.run_count(), store.size(), g.quiet);
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> host_error{false};
-    std::string host_error_text;
-    std::mutex error_mutex;
-    g_interrupts = 0;
-    auto previous = std::signal(SIGINT, on_sigint);
-
-    auto worker = [&] {
-      for (;;) {
-        if (g_interrupts.load() > 0 || host_error.load()) return;
-        const std::size_t i = next.fetch_add(1);
-        if (i >= todo.size()) return;
-        const auto [cell, run] = todo[i];
-        try {
-          RunOutput r = execute_run(m, *cell, run, *reg);
-          if (!r.trace_csv.empty()) r.record.trace = store.write_trace(cell->index, run, r.trace_csv);
-          store.append(r.record);
-          progress.done(r.record.status == "ok", r.record.evaluations);
-        } catch (const std::exception& e) {
-          std::lock_guard lock(error_mutex);
-          host_error_text = e.what();
-          host_error = true;
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-    std::signal(SIGINT, previous);
-    progress.finish();
-
-    if (host_error) throw Error("results store: " + host_error_text);
-    if (!g.quiet) std::cerr << fmt::format("results in {}\n", out.string());
-    print_summary(out);
-    if (g_interrupts.load() > 0) {
-      std::cerr << fmt::format("interrupted: {} of {} runs recorded; continue with --resume\n", store.size(),
-                               m.run_count());
-      g.exit_code = kExitInterrupted;
+#if NOISEBENCH_HAVE_MPI
+    if (launched_by_mpi()) {
+      run_distributed(*o, g);
       return;
     }
-    const auto runs = ResultsStore::read_runs(out);
-    for (const auto& r : runs) {
-      if (r.status != "ok") {
-        g.exit_code = kExitRunsFailed;
-        break;
-      }
+#else
+    if (launcher_world_size() > 1) {
+      throw ConfigError(fmt::format("run: this noisebench was built without MPI, so under an MPI launcher each of "
+                                    "the {} processes would run the whole matrix; rebuild with MPI "
+                                    "(libopenmpi-dev), or split the work with --shard K/N",
+                                    launcher_world_size()));
     }
+#endif
+    run_single(*o, g);
   });
 }
 

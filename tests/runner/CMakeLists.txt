@@ -1,1 +1,8 @@
 # placeholder
+
+# The runner at scale: threads, MPI, kill and resume, shards and merge, isolation.
+noisebench_add_test(runner_scale_test SOURCES scale_test.cpp)
+get_property(_runner_mpi GLOBAL PROPERTY NOISEBENCH_RUNNER_HAS_MPI)
+if(_runner_mpi)
+  target_compile_definitions(runner_scale_test PRIVATE NOISEBENCH_TEST_RUNNER_MPI=1)
+endif()
