@@ -11,6 +11,7 @@
 #include <noisebench/error.hpp>
 #include <noisebench/execute.hpp>
 #include <noisebench/matrix.hpp>
+#include <noisebench/reports/report.hpp>
 #include <noisebench/reports/summary.hpp>
 #include <noisebench/results.hpp>
 #include <noisebench/version.hpp>
@@ -104,8 +105,8 @@ json make_manifest(const Registry& reg, const Globals& g) {
           {"plugins", plugins}};
 }
 
-void conclude([[maybe_unused]] const RunOptions& o, Globals& g, [[maybe_unused]] const Registry& registry,
-              const Matrix& m, const ResultsStore& store, bool interrupted) {
+void conclude(const RunOptions& o, Globals& g, const Registry& registry, const Matrix& m, const ResultsStore& store,
+              bool interrupted) {
   const fs::path out = store.dir();
   if (!g.quiet) std::cerr << fmt::format("results in {}\n", out.string());
   // One pass over the store for the summary and the exit code. The records
@@ -122,6 +123,12 @@ void conclude([[maybe_unused]] const RunOptions& o, Globals& g, [[maybe_unused]]
     std::cout << reports::summary_table(reports::summarize(cells, runs));
   }
   runs = {};
+  // --report (begin): the same report as `noisebench report OUT`.
+  if (o.report) {
+    const auto rs = reports::write_report(out, out / "report", &registry, {});
+    if (!g.quiet) std::cerr << fmt::format("report in {}\n", (rs.dir / "index.html").string());
+  }
+  // --report (end)
   if (interrupted) {
     std::cerr << fmt::format("interrupted: {} of {} runs recorded; continue with --resume\n", store.size(),
                              m.run_count());
@@ -149,6 +156,7 @@ void add_run_command(CLI::App& app, Globals& g) {
   cmd->add_option("--shard", o->shard, "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
                                        "combine the stores with `noisebench merge`");
   cmd->add_flag("--isolate", o->isolate, "run each run in its own process: a plugin that crashes fails only its run");
+  cmd->add_flag("--report", o->report, "write the report into OUT/report when the runs are done");
   cmd->callback([&g, o] {
 #if NOISEBENCH_HAVE_MPI
     if (launched_by_mpi()) {

@@ -1,0 +1,283 @@
+// Reading a results directory back (layout in core/include/noisebench/results.hpp).
+#include <noisebench/error.hpp>
+#include <noisebench/reports/dataset.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace noisebench::reports {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json read_optional_json(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return nullptr;
+  try {
+    return json::parse(slurp(file));
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+void add_swept(CellInfo& c, const std::string& role, const json& swept) {
+  if (!swept.is_object()) return;
+  for (const auto& [k, v] : swept.items()) c.swept[role + "." + k] = v;
+}
+
+double parse_number(const std::string& s) {
+  if (s.empty()) return kNaN;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    return used == s.size() ? v : kNaN;
+  } catch (const std::exception&) {
+    return kNaN;  // "nan", "inf" spelled oddly, or garbage: treat as missing
+  }
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (ch != '\r') {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::vector<std::pair<double, double>> parse_points(const json& j) {
+  std::vector<std::pair<double, double>> pts;
+  if (j.is_array()) {
+    for (const auto& p : j) pts.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+  } else if (j.is_object() && j.contains("x") && j.contains("y")) {
+    const auto& xs = j.at("x");
+    const auto& ys = j.at("y");
+    const std::size_t n = std::min(xs.size(), ys.size());
+    for (std::size_t i = 0; i < n; ++i) pts.emplace_back(xs[i].get<double>(), ys[i].get<double>());
+  }
+  return pts;
+}
+
+/// A disc obstacle {"x", "y", "radius"|"r"} as a 32-gon, so that it draws like the others.
+std::vector<std::pair<double, double>> disc(double x, double y, double r) {
+  std::vector<std::pair<double, double>> pts;
+  for (int i = 0; i <= 32; ++i) {
+    const double a = 2 * M_PI * i / 32;
+    pts.emplace_back(x + r * std::cos(a), y + r * std::sin(a));
+  }
+  return pts;
+}
+
+void find_extras(ResultsData& d) {
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (auto it = fs::recursive_directory_iterator(d.dir, fs::directory_options::skip_permission_denied, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (ec) break;
+    const fs::path rel = fs::relative(it->path(), d.dir, ec);
+    const std::string first = rel.begin() != rel.end() ? rel.begin()->string() : std::string();
+    // A report or an export written into the store is output, not input.
+    if (it->is_directory() && (first == "report" || first.rfind("export", 0) == 0 || first == "traces")) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file() && it->path().extension() == ".json") files.push_back(rel);
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& rel : files) {
+    const std::string name = rel.filename().string();
+    if (rel == "matrix.json" || rel == "manifest.json" || rel == "cells.json") continue;
+    const bool trajectory_name = name.size() > 16 && name.ends_with(".trajectory.json");
+    const bool in_trajectories = rel.begin()->string() == "trajectories";
+    const json doc = read_optional_json(d.dir / rel);
+    if (doc.is_null()) {
+      if (trajectory_name || in_trajectories) d.notes.push_back(fmt::format("{}: not valid JSON, skipped", rel.string()));
+      continue;
+    }
+    if (doc.is_object() && doc.contains("benchmarks") && doc["benchmarks"].is_array() && doc.contains("context")) {
+      d.benchmarks.push_back({rel, doc});
+    } else if (trajectory_name || in_trajectories) {
+      try {
+        Trajectory t = parse_trajectory(doc);
+        t.file = rel;
+        d.trajectories.push_back(std::move(t));
+      } catch (const std::exception& e) {
+        d.notes.push_back(fmt::format("{}: not a trajectory file ({}), skipped", rel.string(), e.what()));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<TracePoint> parse_trace(const std::string& csv) {
+  std::vector<TracePoint> out;
+  std::istringstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) return out;
+  const auto header = split_csv_line(line);
+  auto col = [&](const char* name) -> int {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int ci = col("iteration"), ce = col("evaluations"), ct = col("true_value"), cb = col("believed"),
+            cp = col("population_mean"), cx = col("positions_mean");
+  auto field = [](const std::vector<std::string>& f, int c) { return c >= 0 && c < static_cast<int>(f.size()) ? parse_number(f[c]) : kNaN; };
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto f = split_csv_line(line);
+    TracePoint p;
+    const double it = field(f, ci), ev = field(f, ce);
+    p.iteration = std::isfinite(it) ? static_cast<std::int64_t>(it) : static_cast<std::int64_t>(out.size());
+    p.evaluations = std::isfinite(ev) ? static_cast<std::int64_t>(ev) : 0;
+    p.true_value = field(f, ct);
+    p.believed = field(f, cb);
+    p.population_mean = field(f, cp);
+    p.positions_mean = field(f, cx);
+    out.push_back(p);
+  }
+  return out;
+}
+
+Trajectory parse_trajectory(const json& doc) {
+  Trajectory t;
+  if (!doc.is_object()) throw std::runtime_error("top level must be an object");
+  if (doc.contains("arena")) {
+    const json& a = doc.at("arena");
+    if (a.is_array()) t.arena = parse_points(a);
+    else if (a.contains("polygon")) t.arena = parse_points(a.at("polygon"));
+    else if (a.contains("vertices")) t.arena = parse_points(a.at("vertices"));
+    else if (a.contains("walls")) {
+      // docs/khepera.md: walls [[ax, ay, bx, by], ...] in order around the arena.
+      for (const auto& w : a.at("walls")) t.arena.emplace_back(w.at(0).get<double>(), w.at(1).get<double>());
+    }
+  }
+  if (doc.contains("obstacles")) {
+    for (const auto& o : doc.at("obstacles")) {
+      if (o.is_object() && o.contains("polygon")) {
+        t.obstacles.push_back(parse_points(o.at("polygon")));
+      } else if (o.is_object() && (o.contains("radius") || o.contains("r"))) {
+        const double r = o.contains("radius") ? o.at("radius").get<double>() : o.at("r").get<double>();
+        t.obstacles.push_back(disc(o.at("x").get<double>(), o.at("y").get<double>(), r));
+      } else {
+        t.obstacles.push_back(parse_points(o));
+      }
+    }
+  }
+  if (!doc.contains("robots") || !doc.at("robots").is_array()) throw std::runtime_error("no \"robots\" array");
+  for (const auto& r : doc.at("robots")) {
+    if (r.is_object() && r.contains("path")) t.robots.push_back(parse_points(r.at("path")));
+    else t.robots.push_back(parse_points(r));
+    t.roles.push_back(r.is_object() && r.contains("role") && r["role"].is_string() ? r["role"].get<std::string>() : "");
+  }
+  if (t.robots.empty()) throw std::runtime_error("\"robots\" is empty");
+  return t;
+}
+
+std::vector<const RunRecord*> ResultsData::runs_of(std::size_t cell) const {
+  std::vector<const RunRecord*> out;
+  for (const auto& r : runs) {
+    if (r.cell == cell) out.push_back(&r);
+  }
+  return out;
+}
+
+std::vector<TracePoint> ResultsData::trace(const RunRecord& run) const {
+  if (run.trace.empty()) return {};
+  std::error_code ec;
+  const fs::path file = dir / run.trace;
+  if (!fs::is_regular_file(file, ec)) return {};
+  return parse_trace(slurp(file));
+}
+
+ResultsData load_results(const fs::path& dir, const Registry* registry) {
+  ResultsData d;
+  d.dir = dir;
+  const json cells = read_optional_json(dir / "cells.json");
+  if (!cells.is_object() || !cells.contains("cells")) {
+    throw ConfigError(fmt::format("{}: must be a results directory (cells.json missing or unreadable)", dir.string()));
+  }
+  d.matrix = read_optional_json(dir / "matrix.json");
+  d.manifest = read_optional_json(dir / "manifest.json");
+  d.runs_expected = cells.value("runs", 0);
+
+  std::map<std::string, std::pair<Sense, int>> known;  // plugin + params -> (sense, dimension)
+  std::vector<std::string> unavailable;
+  for (const auto& c : cells.at("cells")) {
+    CellInfo ci;
+    ci.index = c.at("cell").get<std::size_t>();
+    ci.problem = c.at("problem").at("label").get<std::string>();
+    ci.noise = c.at("noise").at("label").get<std::string>();
+    ci.optimizer = c.at("optimizer").at("label").get<std::string>();
+    ci.problem_plugin = c.at("problem").value("plugin", "");
+    ci.optimizer_plugin = c.at("optimizer").value("plugin", "");
+    ci.problem_params = c.at("problem").value("params", json::object());
+    ci.optimizer_params = c.at("optimizer").value("params", json::object());
+    ci.budget = c.value("budget", std::int64_t{0});
+    add_swept(ci, "problem", c.at("problem").value("swept", json::object()));
+    const json layers = c.at("noise").value("layers", json::array());
+    for (const auto& l : layers) {
+      // One layer: "noise.sigma"; a stack: "noise.<plugin>.sigma" to keep the layers apart.
+      add_swept(ci, layers.size() > 1 ? "noise." + l.value("plugin", std::string("layer")) : "noise",
+                l.value("swept", json::object()));
+    }
+    add_swept(ci, "optimizer", c.at("optimizer").value("swept", json::object()));
+    if (ci.problem_params.contains("dimension") && ci.problem_params["dimension"].is_number_integer()) {
+      ci.dimension = ci.problem_params["dimension"].get<int>();
+    }
+
+    const std::string key = ci.problem_plugin + "\n" + ci.problem_params.dump();
+    if (auto it = known.find(key); it != known.end()) {
+      ci.sense = it->second.first;
+      ci.dimension = it->second.second;
+      ci.sense_known = true;
+    } else if (registry && registry->find(ci.problem_plugin)) {
+      try {
+        const auto p = registry->create_problem(ci.problem_plugin, ci.problem_params);
+        const ProblemInfo info = p->info();
+        ci.sense = info.sense;
+        ci.dimension = info.dimension;
+        ci.sense_known = true;
+        known[key] = {info.sense, info.dimension};
+      } catch (const std::exception& e) {
+        unavailable.push_back(fmt::format("{} ({})", ci.problem, e.what()));
+      }
+    } else {
+      unavailable.push_back(ci.problem + " (plugin " + ci.problem_plugin + " not loaded)");
+    }
+    d.cells.push_back(std::move(ci));
+  }
+  std::sort(d.cells.begin(), d.cells.end(), [](const CellInfo& a, const CellInfo& b) { return a.index < b.index; });
+  std::sort(unavailable.begin(), unavailable.end());
+  unavailable.erase(std::unique(unavailable.begin(), unavailable.end()), unavailable.end());
+  for (const auto& u : unavailable) {
+    d.notes.push_back("sense of problem " + u + " unknown: taken as minimised");
+  }
+  d.runs = ResultsStore::read_runs(dir);
+  find_extras(d);
+  return d;
+}
+
+}  // namespace noisebench::reports

@@ -1,0 +1,151 @@
+// IOHprofiler export: the JSON + .dat layout of IOHexperimenter's Analyzer
+// logger (v2, the one IOHanalyzer reads), written from noisebench traces.
+//
+// Mapping, and where it departs from a native IOHexperimenter run:
+// - algorithm = optimizer label (one folder each, as IOHexperimenter writes
+//   one folder per experiment); function = a problem label under a noise
+//   label, numbered 1.. in the order of the matrix (the same id in every
+//   folder); scenario = the problem's dimension; instance = 1 for every run
+//   (noisebench repeats runs of one instance with different seeds).
+// - raw_y is the recommendation's noise-free value from the trace (the
+//   `believed` value for problems without one). Rows are written when it
+//   improves on the best so far (IOH's on-improvement trigger) and the last
+//   row is always the run's final evaluation count, as IOHanalyzer expects.
+// - "best" of a run holds the final recommendation (what noisebench
+//   assesses): its x, its raw_y and the run's evaluation count. The assessed
+//   value is added as the run attribute "assessed_value".
+// - Only successful runs are exported.
+#include "text.hpp"
+
+#include <noisebench/reports/export.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace noisebench::reports {
+
+namespace {
+
+struct Function {
+  int id = 0;
+  std::string problem, noise, name;
+};
+
+/// Rows "evaluations raw_y" of one run, after the header line.
+std::string dat_block(const ResultsData& data, const RunRecord& r, const CellInfo& c, double& final_y) {
+  const auto trace = data.trace(r);
+  bool use_true = false;
+  for (const auto& p : trace) use_true = use_true || std::isfinite(p.true_value);
+  std::string s = "evaluations raw_y\n";
+  double best = NAN;
+  std::int64_t last_written = -1;
+  final_y = NAN;
+  for (const auto& p : trace) {
+    const double y = use_true ? p.true_value : p.believed;
+    if (!std::isfinite(y)) continue;
+    final_y = y;
+    if (std::isnan(best) || better(c.sense, y, best)) {
+      best = y;
+      if (p.evaluations > 0 && p.evaluations != last_written) {
+        s += fmt::format("{} {}\n", p.evaluations, detail::full(y));
+        last_written = p.evaluations;
+      }
+    }
+  }
+  if (std::isnan(final_y)) final_y = r.value;  // no trace: the assessed value is all there is
+  if (r.evaluations != last_written && std::isfinite(final_y)) {
+    s += fmt::format("{} {}\n", std::max<std::int64_t>(1, r.evaluations), detail::full(final_y));
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<fs::path> export_iohprofiler(const ResultsData& data, const fs::path& out) {
+  std::vector<Function> functions;
+  auto function_of = [&](const CellInfo& c) -> const Function& {
+    for (const auto& f : functions) {
+      if (f.problem == c.problem && f.noise == c.noise) return f;
+    }
+    Function f;
+    f.id = static_cast<int>(functions.size()) + 1;
+    f.problem = c.problem;
+    f.noise = c.noise;
+    f.name = detail::slug(c.noise == "none" ? c.problem : c.problem + "_" + c.noise);
+    functions.push_back(f);
+    return functions.back();
+  };
+  for (const auto& c : data.cells) function_of(c);
+
+  // (algorithm folder, function id) -> JSON meta file; dimension -> scenario index.
+  std::map<std::pair<std::string, int>, json> metas;
+  std::map<std::pair<std::string, int>, std::map<int, std::string>> dats;
+  std::map<std::string, std::string> folder_of;  // optimizer label -> folder
+  std::map<std::string, int> folder_uses;
+  for (const auto& c : data.cells) {
+    if (!folder_of.count(c.optimizer)) {
+      std::string folder = detail::slug(c.optimizer);
+      if (const int k = folder_uses[folder]++; k > 0) folder += fmt::format("_{}", k + 1);
+      folder_of[c.optimizer] = folder;
+    }
+    const std::string& folder = folder_of[c.optimizer];
+    const Function& f = function_of(c);
+    const auto key = std::make_pair(folder, f.id);
+    json& meta = metas[key];
+    if (meta.is_null()) {
+      meta = {{"suite", "noisebench"},
+              {"function_id", f.id},
+              {"function_name", f.name},
+              {"maximization", c.sense == Sense::maximize},
+              {"algorithm", {{"name", c.optimizer}, {"info", c.optimizer_plugin + " " + c.optimizer_params.dump()}}},
+              {"experiment_attributes",
+               json::array({{{"problem", c.problem}}, {{"noise", c.noise}}, {{"problem_plugin", c.problem_plugin}}})},
+              {"run_attributes", json::array({"assessed_value"})},
+              {"attributes", json::array({"evaluations", "raw_y"})},
+              {"scenarios", json::array()}};
+    }
+    const int dim = c.dimension;
+    const std::string dat = fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", f.id, f.name, f.id, dim);
+    json* scenario = nullptr;
+    for (auto& s : meta["scenarios"]) {
+      if (s["dimension"] == dim) scenario = &s;
+    }
+    if (!scenario) {
+      meta["scenarios"].push_back({{"dimension", dim}, {"path", dat}, {"runs", json::array()}});
+      scenario = &meta["scenarios"].back();
+    }
+    std::string& text = dats[key][dim];
+    for (const RunRecord* r : data.runs_of(c.index)) {
+      if (r->status != "ok" || !std::isfinite(r->value)) continue;
+      double final_y = NAN;
+      text += dat_block(data, *r, c, final_y);
+      (*scenario)["runs"].push_back(
+          {{"instance", 1},
+           {"evals", r->evaluations},
+           {"best", {{"evals", r->evaluations}, {"y", std::isfinite(final_y) ? json(final_y) : json(nullptr)}, {"x", r->recommendation}}},
+           {"assessed_value", r->value}});
+    }
+  }
+
+  std::vector<fs::path> files;
+  for (const auto& [key, meta] : metas) {
+    const auto& [folder, id] = key;
+    const fs::path json_file = fs::path(folder) / fmt::format("IOHprofiler_f{}_{}.json", id, meta["function_name"].get<std::string>());
+    detail::write_text(out / json_file, meta.dump(1, '\t') + "\n");
+    files.push_back(json_file);
+    for (const auto& [dim, text] : dats[key]) {
+      const fs::path dat = fs::path(folder) / fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", id,
+                                                           meta["function_name"].get<std::string>(), id, dim);
+      detail::write_text(out / dat, text);
+      files.push_back(dat);
+    }
+  }
+  return files;
+}
+
+}  // namespace noisebench::reports

@@ -1,0 +1,93 @@
+// write_report: gathers the report's content and writes its files.
+#include "report_content.hpp"
+#include "text.hpp"
+
+#include <noisebench/reports/report.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace fs = std::filesystem;
+
+namespace noisebench::reports {
+
+namespace {
+
+std::string failures_csv(const std::vector<const RunRecord*>& failures) {
+  std::string s = "cell,problem,noise,optimizer,run,seed,status,evaluations,error\n";
+  for (const RunRecord* r : failures) {
+    s += fmt::format("{},{},{},{},{},{},{},{},{}\n", r->cell, detail::csv_field(r->problem),
+                     detail::csv_field(r->noise), detail::csv_field(r->optimizer), r->run, r->seed, r->status,
+                     r->evaluations, detail::csv_field(r->error));
+  }
+  return s;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string overview_line(const ReportContent& c) {
+  const ResultsData& d = *c.data;
+  const std::string name = d.matrix.is_object() ? d.matrix.value("name", std::string("matrix")) : "matrix";
+  return fmt::format("{}: {} cells x {} runs; {} of {} runs recorded, {} ok, {} failed", name, d.cells.size(),
+                     d.runs_expected, d.runs.size(), d.cells.size() * static_cast<std::size_t>(d.runs_expected),
+                     c.runs_ok, c.failures.size());
+}
+
+}  // namespace detail
+
+ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir, const Registry* registry,
+                           const ReportOptions& options) {
+  const ResultsData data = load_results(results_dir, registry);
+  detail::ReportContent c;
+  c.data = &data;
+  c.notes = data.notes;
+  c.tables = build_tables(data, options.rows, options.alpha);
+  c.ranks = build_ranks(c.tables);
+  c.timing = timing_rows(data);
+
+  for (const auto& r : data.runs) {
+    if (r.status == "ok" && std::isfinite(r.value)) ++c.runs_ok;
+    else c.failures.push_back(&r);
+  }
+  for (const auto& cell : data.cells) {
+    detail::IncompleteCell ic{&cell, 0, 0, data.runs_expected};
+    for (const RunRecord* r : data.runs_of(cell.index)) {
+      ++ic.recorded;
+      if (r->status == "ok" && std::isfinite(r->value)) ++ic.ok;
+    }
+    if (ic.ok < ic.expected) c.incomplete.push_back(ic);
+  }
+
+  fs::create_directories(out_dir);
+  for (const auto& t : c.tables) {
+    detail::write_text(out_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));
+    detail::write_text(out_dir / "tables" / (t.id + ".tex"), to_latex(t));
+    detail::write_text(out_dir / "tables" / (t.id + ".csv"), to_csv(t));
+  }
+  detail::write_text(out_dir / "tables" / "ranks.md", to_markdown(c.ranks));
+  detail::write_text(out_dir / "tables" / "ranks.tex", to_latex(c.ranks));
+  detail::write_text(out_dir / "tables" / "ranks.csv", to_csv(c.ranks));
+  detail::write_text(out_dir / "tables" / "failures.csv", failures_csv(c.failures));
+  if (!c.timing.empty()) {
+    detail::write_text(out_dir / "tables" / "timing.md", timing_markdown(c.timing));
+    detail::write_text(out_dir / "tables" / "timing.csv", timing_csv(c.timing));
+  }
+
+  c.figures = write_figures(data, c.tables, out_dir, options.figures, c.notes);
+
+  detail::write_text(out_dir / "index.html", detail::render_html(c));
+  detail::write_text(out_dir / "report.md", detail::render_markdown(c));
+
+  ReportSummary s;
+  s.dir = out_dir;
+  s.tables = c.tables.size();
+  for (const auto& f : c.figures) s.figures += f.rendered ? 1 : 0;
+  s.failed_runs = c.failures.size();
+  s.notes = c.notes;
+  return s;
+}
+
+}  // namespace noisebench::reports

@@ -1,0 +1,33 @@
+// Small text helpers shared by the report writers (internal header).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace noisebench::reports::detail {
+
+/// Escapes &, <, >, " and ' for HTML text and attribute values.
+std::string html_escape(const std::string& s);
+
+/// Escapes LaTeX's special characters (# $ % & _ { } ~ ^ \).
+std::string latex_escape(const std::string& s);
+
+/// Escapes the pipe of a Markdown table cell.
+std::string md_escape(const std::string& s);
+
+/// Quotes a CSV field when it holds a comma, quote or line break.
+std::string csv_field(const std::string& s);
+
+/// A file-name-safe form of a label: [A-Za-z0-9._-] kept, runs of others -> '_'.
+std::string slug(const std::string& s);
+
+/// A number with `digits` significant digits; "-" for NaN.
+std::string num(double v, int digits = 4);
+
+/// Full precision for data files ("nan" for NaN, as gnuplot reads it).
+std::string full(double v);
+
+/// Writes `text` to `file`, creating its directory; throws Error on failure.
+void write_text(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace noisebench::reports::detail

@@ -1,0 +1,3 @@
+noisebench_add_test(reports_test
+  SOURCES stats_test.cpp tables_test.cpp report_test.cpp export_test.cpp browser_test.cpp report_fixture.cpp
+  LIBRARIES noisebench::reports)

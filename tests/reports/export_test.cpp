@@ -1,0 +1,101 @@
+// `noisebench export`: tidy CSV and the IOHprofiler layout.
+#include "report_fixture.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace reports_test;
+
+namespace {
+
+/// (cell, run) -> evaluations of the ok runs of the store.
+std::map<std::pair<int, int>, long> ok_runs() {
+  std::map<std::pair<int, int>, long> out;
+  std::istringstream in(read_file(store().results / "runs.jsonl"));
+  for (std::string line; std::getline(in, line);) {
+    const json j = json::parse(line);
+    if (j["status"] == "ok") out[{j["cell"].get<int>(), j["run"].get<int>()}] = j["evaluations"].get<long>();
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Export, CsvHasOneTidyRowPerRun) {
+  const auto& s = store();
+  ASSERT_TRUE(s.error.empty()) << s.error;
+  std::istringstream in(read_file(s.csv / "runs.csv"));
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "cell,problem,noise,optimizer,noise.sigma,run,seed,status,evaluations,budget,iterations,value,believed,"
+            "population_mean,assessment,wall_s,error");
+  int rows = 0, failed = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++rows;
+    if (line.find(",failed,") != std::string::npos) {
+      ++failed;
+      EXPECT_NE(line.find("injected failure"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(rows, 19);  // 20 runs, one removed
+  EXPECT_EQ(failed, 1);
+  EXPECT_TRUE(fs::exists(s.csv / "traces.csv"));
+}
+
+TEST(Export, IohProfilerFilesParseAndHoldEveryRun) {
+  const auto& s = store();
+  ASSERT_TRUE(s.error.empty()) << s.error;
+  const auto expected = ok_runs();
+  std::multiset<long> evals_expected;
+  for (const auto& [k, e] : expected) evals_expected.insert(e);
+  std::multiset<long> evals_json, evals_dat;
+  int json_files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(s.ioh)) {
+    if (e.path().extension() != ".json") continue;
+    ++json_files;
+    const json meta = json::parse(read_file(e.path()));
+    for (const char* key : {"suite", "function_id", "function_name", "maximization", "algorithm", "scenarios"}) {
+      EXPECT_TRUE(meta.contains(key)) << key << " in " << e.path();
+    }
+    EXPECT_EQ(meta["maximization"], false);
+    EXPECT_EQ(e.path().filename().string(), "IOHprofiler_f" + std::to_string(meta["function_id"].get<int>()) + "_" +
+                                                meta["function_name"].get<std::string>() + ".json");
+    for (const auto& sc : meta["scenarios"]) {
+      EXPECT_EQ(sc["dimension"], 3);
+      const fs::path dat = e.path().parent_path() / sc["path"].get<std::string>();
+      ASSERT_TRUE(fs::exists(dat)) << dat;
+      for (const auto& r : sc["runs"]) evals_json.insert(r["evals"].get<long>());
+      // Blocks: a header line "evaluations raw_y", then rows; the last row of
+      // a block is the run's final evaluation count.
+      std::istringstream in(read_file(dat));
+      int blocks = 0;
+      long last = -1;
+      for (std::string line; std::getline(in, line);) {
+        if (line == "evaluations raw_y") {
+          if (last >= 0) evals_dat.insert(last);
+          ++blocks;
+          last = -1;
+          continue;
+        }
+        std::istringstream row(line);
+        long ev;
+        double y;
+        ASSERT_TRUE(static_cast<bool>(row >> ev >> y)) << line;
+        EXPECT_GT(ev, last) << "evaluations increase within a run";
+        last = ev;
+      }
+      if (last >= 0) evals_dat.insert(last);
+      EXPECT_EQ(blocks, static_cast<int>(sc["runs"].size()));
+    }
+  }
+  EXPECT_EQ(json_files, 4);  // 2 algorithms x 2 functions (sphere under two noise levels)
+  EXPECT_EQ(evals_json, evals_expected);
+  EXPECT_EQ(evals_dat, evals_expected);
+}
