@@ -38,6 +38,14 @@ const char* kSlowMatrix = R"({
 })";
 constexpr std::size_t kSlowRuns = 40;
 
+// 6 runs of a quarter of a second or more each: long enough for a second
+// Ctrl-C to find runs in flight.
+const char* kLongMatrix = R"({
+  "name": "long", "seed": 5, "runs": 6, "budget": {"evaluations": 600000},
+  "problems": [{"plugin": "rastrigin", "params": {"dimension": 10}}],
+  "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 100}}]
+})";
+
 std::string q(const fs::path& p) {
   // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "'" + s + "'".
   std::string s = p.string();
@@ -237,13 +245,16 @@ TEST(Scale, CtrlCFinishesRunsInFlightExits130AndResumes) {
 }
 
 TEST(Scale, SecondCtrlCAbandonsRunsInFlight) {
-  const fs::path& ref = slow_reference();
   test::TempDir dir;
-  test::write_file(dir / "slow.json", kSlowMatrix);
-  const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "-q",
+  test::write_file(dir / "long.json", kLongMatrix);
+  const auto ref = test::noisebench("run " + q(dir / "long.json") + " --out " + q(dir / "ref") + " -q --jobs 2");
+  ASSERT_EQ(ref.exit_code, 0) << ref.out;
+  const pid_t pid = spawn_runner({"run", (dir / "long.json").string(), "--out", (dir / "part").string(), "-q",
                                   "--jobs", "2", "--isolate"},
                                  dir / "log");
-  ASSERT_TRUE(wait_for_lines(pid, dir / "part", 2)) << test::read_file(dir / "log");
+  ASSERT_TRUE(wait_for_lines(pid, dir / "part", 1)) << test::read_file(dir / "log");
+  // Past the instant a run is recorded and the next one not yet started.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(pid, SIGINT);
   // Two signals sent before the first is delivered would merge into one.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -254,10 +265,11 @@ TEST(Scale, SecondCtrlCAbandonsRunsInFlight) {
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << test::read_file(dir / "log");
   EXPECT_NE(test::read_file(dir / "log").find("abandoned"), std::string::npos) << test::read_file(dir / "log");
+  ASSERT_LT(line_count(dir / "part"), 6u);
 
-  const auto r = test::noisebench("run " + q(dir / "slow.json") + " --out " + q(dir / "part") + " -q --resume");
+  const auto r = test::noisebench("run " + q(dir / "long.json") + " --out " + q(dir / "part") + " -q --resume");
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(test::runs_without_timing(dir / "part"), test::runs_without_timing(ref));
+  EXPECT_EQ(test::runs_without_timing(dir / "part"), test::runs_without_timing(dir / "ref"));
 }
 
 TEST(Scale, ResumeAgainstAChangedMatrixIsRefused) {
