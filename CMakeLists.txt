@@ -34,6 +34,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+find_package(benchmark REQUIRED)  # `noisebench bench` and bench/
 if(NOISEBENCH_WITH_MPI)
   find_package(MPI COMPONENTS C QUIET)
 endif()
@@ -50,7 +51,6 @@ add_subdirectory(reports)
 add_subdirectory(runner)
 
 if(NOISEBENCH_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
 

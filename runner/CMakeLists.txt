@@ -34,5 +34,12 @@ elseif(MPI_CXX_FOUND)
   target_compile_definitions(noisebench PRIVATE NOISEBENCH_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
   set_property(GLOBAL PROPERTY NOISEBENCH_RUNNER_HAS_MPI ON)
 endif()
+# `noisebench bench` registers Google Benchmark benchmarks at run time and
+# compares the functions plugin with raw inline calls of the same code.
+target_link_libraries(noisebench PRIVATE benchmark::benchmark)
+if(TARGET noisebench_functions_impl)
+  target_link_libraries(noisebench PRIVATE noisebench_functions_impl)
+  target_compile_definitions(noisebench PRIVATE NOISEBENCH_HAVE_RAW_FUNCTIONS=1)
+endif()
 set_target_properties(noisebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS noisebench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

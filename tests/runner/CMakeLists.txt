@@ -1,4 +1,4 @@
-# placeholder
+noisebench_add_test(runner_test SOURCES run_test.cpp bad_input_test.cpp info_test.cpp)
 
 # The runner at scale: threads, MPI, kill and resume, shards and merge, isolation.
 noisebench_add_test(runner_scale_test SOURCES scale_test.cpp)
@@ -6,3 +6,4 @@ get_property(_runner_mpi GLOBAL PROPERTY NOISEBENCH_RUNNER_HAS_MPI)
 if(_runner_mpi)
   target_compile_definitions(runner_scale_test PRIVATE NOISEBENCH_TEST_RUNNER_MPI=1)
 endif()
+noisebench_add_test(runner_bench_test SOURCES bench_test.cpp)

@@ -1,0 +1,272 @@
+// noisebench bench: Google Benchmark timings of every component a matrix uses,
+// through the real plugin boundary. Benchmarks are registered at run time
+// (benchmark::RegisterBenchmark) with '/'-joined names, so that
+// --benchmark_filter selects them:
+//   problem/<name>/d:<n>/batch:<b>   cost per candidate; for the functions
+//                                    plugin also the raw inline call and the
+//                                    overhead ratio, measured in the same run
+//   noise/<stack>                    cost per noisy value
+//   optimizer/<label>/<problem>      one whole run at the cell's budget, and the
+//                                    optimizer's own time per evaluation
+//   khepera/scenario:<s>             one robot-task evaluation
+#include "commands.hpp"
+
+#include <noisebench/error.hpp>
+#include <noisebench/evaluation.hpp>
+#include <noisebench/matrix.hpp>
+#include <noisebench/version.hpp>
+
+#if defined(NOISEBENCH_HAVE_RAW_FUNCTIONS)
+#include "functions.hpp"
+#endif
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <set>
+
+namespace noisebench::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// An Objective that times every evaluate() call of the one it wraps.
+class TimedObjective final : public Objective {
+ public:
+  explicit TimedObjective(Objective& inner) : inner_(inner) {}
+  const ProblemInfo& info() const noexcept override { return inner_.info(); }
+  std::int64_t budget() const noexcept override { return inner_.budget(); }
+  std::int64_t used() const noexcept override { return inner_.used(); }
+  bool stopped() const noexcept override { return inner_.stopped(); }
+  EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept override {
+    const auto t0 = Clock::now();
+    const auto r = inner_.evaluate(x, out);
+    seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  }
+  double seconds() const noexcept { return seconds_; }
+
+ private:
+  Objective& inner_;
+  double seconds_ = 0.0;
+};
+
+/// Candidates spread over the initialisation box, deterministic.
+Eigen::MatrixXd sample_batch(const ProblemInfo& info, Eigen::Index n, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd x(info.dimension, n);
+  const Box* box = info.initialisation_box();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (int i = 0; i < info.dimension; ++i) {
+      x(i, j) = box != nullptr ? rng.uniform(box->lower[i], box->upper[i]) : rng.normal();
+    }
+  }
+  return x;
+}
+
+#if defined(NOISEBENCH_HAVE_RAW_FUNCTIONS)
+std::optional<functions::Kind> raw_kind(const std::string& plugin) {
+  using functions::Kind;
+  static const std::map<std::string, Kind> kinds{{"sphere", Kind::sphere},       {"rosenbrock", Kind::rosenbrock},
+                                                 {"rastrigin", Kind::rastrigin}, {"griewank", Kind::griewank},
+                                                 {"ackley", Kind::ackley}};
+  const auto it = kinds.find(plugin);
+  if (it == kinds.end()) return std::nullopt;
+  return it->second;
+}
+#endif
+
+void register_problem(const Registry& reg, const ComponentSpec& spec, Eigen::Index batch) {
+  auto problem = std::shared_ptr<Problem>(reg.create_problem(spec.plugin, spec.params));
+  const ProblemInfo info = problem->info();
+  const std::string name = spec.plugin == "khepera"
+                               ? fmt::format("khepera/scenario:{}", spec.params.value("scenario", 1))
+                               : fmt::format("problem/{}/d:{}/batch:{}", spec.plugin, info.dimension, batch);
+  const std::string plugin = spec.plugin;
+  benchmark::RegisterBenchmark(name.c_str(), [problem, info, batch, plugin](benchmark::State& state) {
+    const Eigen::MatrixXd x = sample_batch(info, batch, 7);
+    Eigen::VectorXd f(batch);
+    Rng rng(11);
+    for (auto _ : state) {
+      problem->evaluate(x, f, rng);
+      benchmark::DoNotOptimize(f.data());
+      benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * batch);
+    state.counters["candidates"] = static_cast<double>(batch);
+#if defined(NOISEBENCH_HAVE_RAW_FUNCTIONS)
+    // The same function called inline, timed in this run for the ratio.
+    if (const auto kind = raw_kind(plugin); kind && info.has_true_value) {
+      const auto reps = std::max<benchmark::IterationCount>(state.iterations(), 1000);
+      const auto t0 = Clock::now();
+      for (benchmark::IterationCount i = 0; i < reps; ++i) {
+        functions::evaluate_batch(*kind, x, f);
+        benchmark::DoNotOptimize(f.data());
+        benchmark::ClobberMemory();
+      }
+      const double raw = std::chrono::duration<double>(Clock::now() - t0).count() / static_cast<double>(reps);
+      state.counters["raw_ns_per_candidate"] = raw * 1e9 / static_cast<double>(batch);
+      // Boundary time: re-time as many plugin calls the same way, so that both use one clock.
+      const auto t1 = Clock::now();
+      for (benchmark::IterationCount i = 0; i < reps; ++i) {
+        problem->evaluate(x, f, rng);
+        benchmark::DoNotOptimize(f.data());
+        benchmark::ClobberMemory();
+      }
+      const double plug = std::chrono::duration<double>(Clock::now() - t1).count() / static_cast<double>(reps);
+      state.counters["overhead_ratio"] = raw > 0 ? plug / raw : 0.0;
+    }
+#else
+    (void)plugin;
+#endif
+  });
+}
+
+void register_noise(const Registry& reg, const NoiseSpec& spec, const ComponentSpec& problem_spec) {
+  if (spec.layers.empty()) return;
+  auto problem = std::shared_ptr<Problem>(reg.create_problem(problem_spec.plugin, problem_spec.params));
+  const ProblemInfo info = problem->info();
+  auto stack = std::make_shared<NoiseStack>();
+  for (const auto& l : spec.layers) stack->push(reg.create_noise(l.plugin, l.params), l.label, info);
+  const std::string name = "noise/" + spec.label;
+  benchmark::RegisterBenchmark(name.c_str(), [stack, info](benchmark::State& state) {
+    constexpr Eigen::Index kValues = 1000;
+    const Eigen::MatrixXd x = Eigen::MatrixXd::Zero(info.dimension, kValues);
+    Eigen::VectorXd base = Eigen::VectorXd::LinSpaced(kValues, 1.0, 100.0);
+    Eigen::VectorXd f(kValues);
+    Rng rng(13);
+    for (auto _ : state) {
+      f = base;
+      stack->apply(x, f, rng);
+      benchmark::DoNotOptimize(f.data());
+    }
+    state.SetItemsProcessed(state.iterations() * kValues);
+  });
+}
+
+void register_optimizer(const Registry& reg, const Matrix& m, const Cell& cell) {
+  const std::string name = fmt::format("optimizer/{}/{}", cell.optimizer.label, cell.problem.label);
+  const Registry* r = &reg;
+  const Cell* c = &cell;
+  const Matrix* mp = &m;
+  benchmark::RegisterBenchmark(name.c_str(), [r, c, mp](benchmark::State& state) {
+    auto problem = r->create_problem(c->problem.plugin, c->problem.params);
+    const ProblemInfo info = problem->info();
+    NoiseStack none;
+    double eval_seconds = 0.0, total_seconds = 0.0;
+    std::int64_t evaluations = 0;
+    std::uint64_t run = 0;
+    for (auto _ : state) {
+      auto optimizer = r->create_optimizer(c->optimizer.plugin, c->optimizer.params);
+      const std::uint64_t seed = mp->seed_of(*c, static_cast<int>(run++));
+      Rng init(stream_seed(seed, Purpose::initialisation)), algo(stream_seed(seed, Purpose::algorithm));
+      Rng prng(stream_seed(seed, Purpose::problem)), nrng(stream_seed(seed, Purpose::noise));
+      BudgetedObjective objective(*problem, info, none, c->budget, prng, nrng);
+      TimedObjective timed(objective);
+      NullObserver observer;
+      RunContext ctx{init, algo, observer};
+      const auto t0 = Clock::now();
+      auto result = optimizer->run(timed, ctx);
+      total_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      benchmark::DoNotOptimize(result.recommendation.data());
+      if (objective.failed()) {
+        state.SkipWithError(objective.failure().c_str());
+        break;
+      }
+      eval_seconds += timed.seconds();
+      evaluations += objective.used();
+    }
+    if (evaluations > 0) {
+      const double n = static_cast<double>(evaluations);
+      state.counters["evaluations_per_run"] = n / static_cast<double>(state.iterations());
+      state.counters["ns_per_evaluation"] = total_seconds * 1e9 / n;
+      state.counters["overhead_ns_per_evaluation"] = (total_seconds - eval_seconds) * 1e9 / n;
+    }
+  });
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Globals& g) {
+  struct Options {
+    std::string matrix;
+    std::string out;
+    std::vector<Eigen::Index> batches{1, 20};
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("bench", "time every component a matrix uses with Google Benchmark");
+  cmd->add_option("matrix", o->matrix, "matrix file (JSON)")->required();
+  cmd->add_option("--out", o->out, "also write Google Benchmark JSON to this file");
+  cmd->add_option("--batch", o->batches, "batch sizes for the problem benchmarks (default 1 20)");
+  // Unknown arguments belong to Google Benchmark: keep them here instead of
+  // passing them up to the main command, which would refuse them.
+  cmd->allow_extras();
+  cmd->fallthrough(false);
+  cmd->add_option("--plugin-dir", g.plugin_dirs, "extra directory to load plugins from (repeatable)");
+  cmd->add_flag("-q,--quiet", g.quiet, "accepted for symmetry with run; Google Benchmark prints its own table");
+  cmd->footer("Other arguments go to Google Benchmark, e.g. --benchmark_filter=optimizer/ --benchmark_min_time=0.05");
+  cmd->callback([&g, o, cmd] {
+    const auto reg = g.registry();
+    const Matrix m = Matrix::load(o->matrix, *reg);
+
+    std::vector<std::string> args{g.argv.empty() ? "noisebench" : g.argv[0]};
+    for (const auto& extra : cmd->remaining()) args.push_back(extra);
+    if (!o->out.empty()) {
+      args.push_back("--benchmark_out=" + o->out);
+      args.push_back("--benchmark_out_format=json");
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    int argc = static_cast<int>(argv.size());
+    benchmark::Initialize(&argc, argv.data());
+    if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) {
+      throw ConfigError("bench: unrecognised arguments (see --help for the Google Benchmark flags)");
+    }
+    for (auto b : o->batches) {
+      if (b < 1) throw ConfigError(fmt::format("bench: --batch must be >= 1, got {}", b));
+    }
+
+    benchmark::AddCustomContext("noisebench_version", kSdkVersion);
+    benchmark::AddCustomContext("noisebench_build_type", NOISEBENCH_BUILD_TYPE);
+    benchmark::AddCustomContext("noisebench_matrix", m.name);
+    std::set<std::string> used;
+    for (const auto& c : m.cells) {
+      used.insert(c.problem.plugin);
+      used.insert(c.optimizer.plugin);
+      for (const auto& l : c.noise.layers) used.insert(l.plugin);
+    }
+    for (const auto& name : used) {
+      const ComponentInfo* info = reg->find(name);
+      benchmark::AddCustomContext("plugin:" + name,
+                                  fmt::format("{} ({})", info->version, info->library.filename().string()));
+    }
+
+    // One benchmark per distinct problem instance, noise stack and cell.
+    std::set<std::string> seen;
+    for (const auto& c : m.cells) {
+      const std::string key = c.problem.plugin + c.problem.params.dump();
+      if (!seen.insert("p" + key).second) continue;
+      if (c.problem.plugin == "khepera") {
+        register_problem(*reg, c.problem, c.problem.params.value("scenario", 1) == 3 ? c.problem.params.value("robots", 2) : 1);
+      } else {
+        for (auto b : o->batches) register_problem(*reg, c.problem, b);
+      }
+    }
+    for (const auto& c : m.cells) {
+      if (!seen.insert("n" + c.noise.label).second) continue;
+      register_noise(*reg, c.noise, c.problem);
+    }
+    for (const auto& c : m.cells) {
+      if (!seen.insert("o" + c.optimizer.label + "|" + c.problem.label).second) continue;
+      register_optimizer(*reg, m, c);
+    }
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+  });
+}
+
+}  // namespace noisebench::cli

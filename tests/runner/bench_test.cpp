@@ -1,0 +1,70 @@
+// noisebench bench: Google Benchmark output for every component of a matrix.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+#include <set>
+
+using namespace noisebench;
+using nlohmann::json;
+
+namespace {
+
+std::set<std::string> names_in(const json& j) {
+  std::set<std::string> out;
+  for (const auto& b : j.at("benchmarks")) out.insert(b.at("name").get<std::string>());
+  return out;
+}
+
+const json* find_benchmark(const json& j, const std::string& name) {
+  for (const auto& b : j.at("benchmarks")) {
+    if (b.at("name") == name) return &b;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Bench, OneBenchmarkPerComponentWithGoogleBenchmarkJson) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "b", "runs": 1, "budget": {"evaluations": 200},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 5}}],
+    "noise": [{"plugin": "gaussian", "params": {"sigma": 0.5}}],
+    "optimizers": [{"label": "RS", "plugin": "random_search"}]})");
+  const auto r = test::noisebench("bench '" + (dir / "m.json").string() + "' --out '" + (dir / "t.json").string() +
+                                  "' --benchmark_min_time=0.01");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json j = json::parse(test::read_file(dir / "t.json"));
+  EXPECT_EQ(names_in(j), (std::set<std::string>{"problem/sphere/d:5/batch:1", "problem/sphere/d:5/batch:20",
+                                                "noise/gaussian", "optimizer/RS/sphere"}));
+  EXPECT_EQ(j.at("context").at("noisebench_version"), "0.1.0");
+  EXPECT_TRUE(j.at("context").contains("plugin:random_search"));
+  const json* p = find_benchmark(j, "problem/sphere/d:5/batch:20");
+  ASSERT_NE(p, nullptr);
+  EXPECT_GT(p->at("overhead_ratio").get<double>(), 0.0);
+  EXPECT_GT(p->at("raw_ns_per_candidate").get<double>(), 0.0);
+  const json* o = find_benchmark(j, "optimizer/RS/sphere");
+  ASSERT_NE(o, nullptr);
+  EXPECT_EQ(o->at("evaluations_per_run").get<double>(), 200.0);
+  EXPECT_GE(o->at("overhead_ns_per_evaluation").get<double>(), 0.0);
+}
+
+TEST(Bench, FilterAndExtraPluginDirectories) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "b", "runs": 1, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "faulty"}], "optimizers": [{"plugin": "random_search"}]})");
+  const auto r = test::noisebench("--plugin-dir '" NOISEBENCH_TEST_FIXTURE_DIR "/faulty' bench '" +
+                                  (dir / "m.json").string() + "' --out '" + (dir / "t.json").string() +
+                                  "' --benchmark_min_time=0.01 --benchmark_filter=problem/");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const json j = json::parse(test::read_file(dir / "t.json"));
+  EXPECT_EQ(names_in(j), (std::set<std::string>{"problem/faulty/d:2/batch:1", "problem/faulty/d:2/batch:20"}));
+}
+
+TEST(Bench, UnknownFlagsAreRefused) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "b", "runs": 1, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "sphere"}], "optimizers": [{"plugin": "random_search"}]})");
+  const auto r = test::noisebench("bench '" + (dir / "m.json").string() + "' --benchmark_nonsense=1");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
