@@ -26,3 +26,12 @@ set_target_properties(noisebench_core PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME sdk)
+
+# Installed SDK: the library (with its SONAME links), the plugin author's
+# headers, and the target exported as noisebench::sdk (the package files are
+# written by cmake/Install.cmake).
+install(TARGETS noisebench_core EXPORT noisebenchTargets
+  LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY include/noisebench DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}" FILES_MATCHING PATTERN "*.hpp")

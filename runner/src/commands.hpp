@@ -37,6 +37,7 @@ void add_merge_command(CLI::App& app, Globals& g);
 void add_validate_command(CLI::App& app, Globals& g);
 void add_list_command(CLI::App& app, Globals& g);
 void add_describe_command(CLI::App& app, Globals& g);
+void add_check_plugin_command(CLI::App& app, Globals& g);
 void add_report_command(CLI::App&, Globals&);
 void add_export_command(CLI::App&, Globals&);
 

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   add_validate_command(app, g);
   add_list_command(app, g);
   add_describe_command(app, g);
+  add_check_plugin_command(app, g);
   add_report_command(app, g);
   add_export_command(app, g);
 
