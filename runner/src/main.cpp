@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   add_check_plugin_command(app, g);
   add_report_command(app, g);
   add_export_command(app, g);
+  add_bench_command(app, g);
 
   try {
     app.parse(argc, argv);
