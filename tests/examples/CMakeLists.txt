@@ -1,0 +1,5 @@
+# The 2005 paper's reproduction, reduced (scripts/reproduce-pugh2005 --quick),
+# end to end: both matrices run and the report is complete.
+add_test(NAME reproduce_pugh2005_quick
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh" "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
+set_tests_properties(reproduce_pugh2005_quick PROPERTIES TIMEOUT 600)
