@@ -53,9 +53,8 @@ class TraceObserver final : public Observer {
 
 }  // namespace
 
-RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Registry& registry) {
-  RunOutput out;
-  RunRecord& rec = out.record;
+RunRecord start_record(const Matrix& matrix, const Cell& cell, int run) {
+  RunRecord rec;
   rec.cell = cell.index;
   rec.problem = cell.problem.label;
   rec.noise = cell.noise.label;
@@ -65,6 +64,13 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
   rec.budget = cell.budget;
   rec.value = std::numeric_limits<double>::quiet_NaN();
   rec.believed = std::numeric_limits<double>::quiet_NaN();
+  return rec;
+}
+
+RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Registry& registry) {
+  RunOutput out;
+  out.record = start_record(matrix, cell, run);
+  RunRecord& rec = out.record;
 
   Rng init(stream_seed(rec.seed, Purpose::initialisation));
   Rng algorithm(stream_seed(rec.seed, Purpose::algorithm));

@@ -125,17 +125,8 @@ RunOutput decode_output(std::string_view text) {
 }
 
 RunRecord crashed_record(const Matrix& matrix, const Cell& cell, int run, std::string error, double wall_s) {
-  RunRecord rec;
-  rec.cell = cell.index;
-  rec.problem = cell.problem.label;
-  rec.noise = cell.noise.label;
-  rec.optimizer = cell.optimizer.label;
-  rec.run = run;
-  rec.seed = matrix.seed_of(cell, run);
-  rec.budget = cell.budget;
+  RunRecord rec = start_record(matrix, cell, run);
   rec.status = "crashed";
-  rec.value = std::numeric_limits<double>::quiet_NaN();
-  rec.believed = std::numeric_limits<double>::quiet_NaN();
   rec.wall_s = wall_s;
   rec.error = std::move(error);
   return rec;

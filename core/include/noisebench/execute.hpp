@@ -23,6 +23,11 @@ struct RunOutput {
   std::string trace_csv;
 };
 
+/// The record of run `run` of `cell` before it runs: labels, seed, budget,
+/// value and believed NaN, status ok. Every path that records a run (also a
+/// crashed child process) starts from it.
+RunRecord start_record(const Matrix& matrix, const Cell& cell, int run);
+
 /// Executes run `run` of `cell`. Never throws for plugin failures (they are
 /// recorded); throws only for host errors such as running out of memory.
 RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Registry& registry);
