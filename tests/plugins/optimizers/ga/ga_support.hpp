@@ -2,6 +2,8 @@
 // observer, a recording objective and small in-test problems and noise.
 #pragma once
 
+#include "recording_observer.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -28,23 +30,8 @@ inline const noisebench::Registry& registry() {
   return *reg;
 }
 
-/// One iteration report, copied out of the optimizer's view.
-struct Report {
-  std::int64_t iteration = 0;
-  std::int64_t evaluations = 0;
-  Eigen::VectorXd recommendation;
-  double believed = 0.0;
-  double population_mean = 0.0;
-  double positions_mean = 0.0;
-};
-
-class Recorder final : public noisebench::Observer {
- public:
-  void on_iteration(const noisebench::IterationReport& r) noexcept override {
-    reports.push_back({r.iteration, r.evaluations, r.recommendation, r.believed, r.population_mean, r.positions_mean});
-  }
-  std::vector<Report> reports;
-};
+using Report = noisebench::test::Report;
+using Recorder = noisebench::test::RecordingObserver;
 
 /// Forwards to another objective and keeps every batch's evaluated values.
 class RecordingObjective final : public noisebench::Objective {

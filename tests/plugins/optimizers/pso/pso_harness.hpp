@@ -4,6 +4,8 @@
 // report) that the PSO tests share.
 #pragma once
 
+#include "recording_observer.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -28,21 +30,8 @@ inline const noisebench::Registry& registry() {
   return *reg;
 }
 
-/// An iteration report with its recommendation copied out.
-struct Report {
-  std::int64_t iteration = 0;
-  std::int64_t evaluations = 0;
-  Eigen::VectorXd recommendation;
-  double believed = 0, population_mean = 0, positions_mean = 0;
-};
-
-class RecordingObserver final : public noisebench::Observer {
- public:
-  void on_iteration(const noisebench::IterationReport& r) noexcept override {
-    reports.push_back({r.iteration, r.evaluations, r.recommendation, r.believed, r.population_mean, r.positions_mean});
-  }
-  std::vector<Report> reports;
-};
+using Report = noisebench::test::Report;
+using RecordingObserver = noisebench::test::RecordingObserver;
 
 /// Forwards to another objective and logs each call (columns asked, evaluated).
 class LoggingObjective final : public noisebench::Objective {
