@@ -16,6 +16,9 @@ add_library(noisebench_khepera_sim STATIC
 target_include_directories(noisebench_khepera_sim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/sim/include")
 target_link_libraries(noisebench_khepera_sim PUBLIC noisebench::sdk)
 target_compile_features(noisebench_khepera_sim PUBLIC cxx_std_20)
+# sqrt and exp need not set errno here (nothing reads it): the compiler may
+# then use the sqrt instruction inline. Values are unchanged.
+target_compile_options(noisebench_khepera_sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 add_library(noisebench_khepera_problem STATIC src/problem.cpp)
 target_include_directories(noisebench_khepera_problem PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")

@@ -156,6 +156,42 @@ TEST(KheperaSensors, EnkiModelFallsOffWithDistance) {
   EXPECT_EQ(readings[4], 0.0);  // beyond 10 cm
 }
 
+TEST(KheperaSensors, NoiseIsGaussianAroundTheReading) {
+  // Sensor 2 faces the wall y = 0 at 2.5 cm (noise-free reading 0.5); the
+  // robot stands still, so every step reads the same distance afresh.
+  nk::SimConfig c = quiet();
+  c.sensor_noise = 0.1;
+  nk::Simulator sim(c, 1);
+  const nk::SensorMount& m = nk::kSensorLayout[2];
+  const double heading = -kPi / 2;
+  const Vec2 mount = nk::rotate(m.position, {std::cos(heading), std::sin(heading)});
+  sim.set_pose(0, {{0.5 - mount.x, 0.025 - mount.y}, heading});
+  nk::ConstantController still(0.0, 0.0);
+  nk::Controller* drivers[] = {&still};
+  noisebench::Rng rng(77);
+  constexpr int kSteps = 20000;
+  const double sd = 0.1 * 0.5;
+  double sum = 0.0, sum2 = 0.0;
+  int within1 = 0, within2 = 0;
+  for (int t = 0; t < kSteps; ++t) {
+    sim.step(drivers, rng);
+    const nk::SensorReadings& r = sim.readings(0);
+    const double z = (r[2] - 0.5) / sd;
+    sum += r[2];
+    sum2 += r[2] * r[2];
+    within1 += std::abs(z) < 1.0;
+    within2 += std::abs(z) < 2.0;
+    ASSERT_EQ(r[6], 0.0) << "a sensor that sees nothing reads exactly 0 (step " << t << ")";
+  }
+  const double mean = sum / kSteps;
+  const double sample_sd = std::sqrt(sum2 / kSteps - mean * mean);
+  EXPECT_NEAR(mean, 0.5, 4 * sd / std::sqrt(kSteps));
+  EXPECT_NEAR(sample_sd, sd, 0.03 * sd);
+  EXPECT_NEAR(within1 / double(kSteps), 0.6827, 0.012);
+  EXPECT_NEAR(within2 / double(kSteps), 0.9545, 0.006);
+  EXPECT_EQ(sim.pose(0).position.y, 0.025 - mount.y);  // it did not move
+}
+
 // ---------------------------------------------------------------- kinematics
 
 TEST(KheperaKinematics, EqualSpeedsDriveStraight) {
@@ -212,6 +248,82 @@ TEST(KheperaKinematics, SlipStaysWithinItsSpread) {
   EXPECT_LE(max_d, 1.1 * nominal * (1 + 1e-9));
   EXPECT_LT(min_d, 0.95 * nominal);  // the spread is used
   EXPECT_GT(max_d, 1.05 * nominal);
+}
+
+namespace {
+
+// One control step of one robot written out plainly from KHEPERA.md (no
+// slip): `substeps` sub-steps, each advancing along the heading at the
+// sub-step's midpoint, then pushing the disc out of every wall it overlaps.
+// Returns the pose and how many walls pushed it during the step.
+struct ReferenceStep {
+  nk::Pose pose;
+  int walls_pushing = 0;
+};
+
+ReferenceStep reference_step(const nk::SimConfig& c, const nk::Arena& arena, nk::Pose p, nk::WheelCommand cmd) {
+  const double dt = c.control_period / c.substeps;
+  const double left = cmd.left * c.v_max, right = cmd.right * c.v_max;
+  const double omega = (right - left) / c.wheel_base, speed = 0.5 * (left + right);
+  std::array<bool, nk::Arena::kMaxWalls> pushed{};
+  for (int k = 0; k < c.substeps; ++k) {
+    const double mid = p.heading + omega * dt * (k + 0.5);
+    p.position.x += speed * dt * std::cos(mid);
+    p.position.y += speed * dt * std::sin(mid);
+    const auto walls = arena.walls();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const double sd = walls[w].signed_distance(p.position);
+      if (sd < c.robot_radius) {
+        p.position += walls[w].normal * (c.robot_radius - sd);
+        pushed[w] = true;
+      }
+    }
+  }
+  p.heading += omega * c.control_period;
+  ReferenceStep out{p, 0};
+  for (bool b : pushed) out.walls_pushing += b;
+  return out;
+}
+
+}  // namespace
+
+TEST(KheperaKinematics, StepsFollowTheSubStepMidpointRule) {
+  // Random forward-biased commands from random poses: free arcs, sliding
+  // along one wall, and corners where two walls push. Each step is compared
+  // with the plain reference from the same pose, for several sub-step counts
+  // and for turns large enough (v_max 0.5 m/s) to leave the small-angle path.
+  struct Case {
+    int substeps;
+    double v_max;
+  };
+  for (const Case cs : {Case{4, 0.08}, Case{1, 0.08}, Case{2, 0.08}, Case{3, 0.08}, Case{7, 0.08}, Case{4, 0.5}}) {
+    nk::SimConfig c = quiet();
+    c.substeps = cs.substeps;
+    c.v_max = cs.v_max;
+    nk::Simulator sim(c, 1);
+    noisebench::Rng rng(5), drive(6);
+    std::array<int, 3> by_walls{};  // steps pushed by 0, 1, 2+ walls
+    double worst_position = 0.0, worst_heading = 0.0;
+    for (int t = 0; t < 6000; ++t) {
+      if (t % 300 == 0) sim.place_randomly(rng);
+      const std::array<nk::WheelCommand, 1> cmd{{{drive.uniform(-0.3, 1.0), drive.uniform(-0.3, 1.0)}}};
+      const nk::Pose before = sim.pose(0);
+      const ReferenceStep ref = reference_step(c, sim.arena(), before, cmd[0]);
+      sim.drive(cmd, rng);
+      const nk::Pose after = sim.pose(0);
+      worst_position = std::max({worst_position, std::abs(after.position.x - ref.pose.position.x),
+                                 std::abs(after.position.y - ref.pose.position.y)});
+      worst_heading = std::max(worst_heading, std::abs(std::remainder(after.heading - ref.pose.heading, 2 * kPi)));
+      ++by_walls[std::min(ref.walls_pushing, 2)];
+    }
+    SCOPED_TRACE(testing::Message() << "substeps " << cs.substeps << ", v_max " << cs.v_max);
+    EXPECT_LT(worst_position, 1e-13);
+    EXPECT_LT(worst_heading, 1e-13);
+    // Every kind of step was exercised.
+    EXPECT_GT(by_walls[0], 1000);
+    EXPECT_GT(by_walls[1], 200);
+    EXPECT_GT(by_walls[2], 5);
+  }
 }
 
 // ---------------------------------------------------------------- collisions

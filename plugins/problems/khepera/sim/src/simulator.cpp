@@ -1,5 +1,7 @@
 #include <noisebench/khepera/simulator.hpp>
 
+#include <boost/random/normal_distribution.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -22,20 +24,24 @@ std::string show(double v) {
   throw std::invalid_argument(field + " must " + rule + ", got " + show(value));
 }
 
-// (cos a, sin a). The angles turned per sub-step are tiny (at most
-// 2 v_max dt / wheel_base ~ 0.1 rad with the defaults), where the Taylor
-// series below is exact to double precision and several times cheaper than
-// the library calls; larger angles (unusual parameters) take the library.
+// (cos a, sin a). The angles turned per sub-step are small (at most
+// 2 v_max dt / wheel_base ~ 0.1 rad with the defaults, four times that for a
+// whole step's closed form), where the series below is within two units in
+// the last place and several times cheaper than the library calls; larger
+// angles (unusual parameters) take the library.
 inline Vec2 turn_vector(double a) noexcept {
-  if (std::abs(a) >= 0.1) return {std::cos(a), std::sin(a)};
-  const double a2 = a * a;
-  // Horner form with reciprocal constants (a division by 12.0 is not turned
-  // into a multiplication without -ffast-math). Truncation errors below
-  // a^12 / 12! and a^11 / 11!: < 1e-19 for |a| < 0.1.
-  constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k56 = 1.0 / 56, k90 = 1.0 / 90;
-  constexpr double k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42, k72 = 1.0 / 72;
-  const double c = 1.0 - a2 * k2 * (1.0 - a2 * k12 * (1.0 - a2 * k30 * (1.0 - a2 * k56 * (1.0 - a2 * k90))));
-  const double s = a * (1.0 - a2 * k6 * (1.0 - a2 * k20 * (1.0 - a2 * k42 * (1.0 - a2 * k72))));
+  if (std::abs(a) >= 0.25) return {std::cos(a), std::sin(a)};
+  const double a2 = a * a, a4 = a2 * a2, a8 = a4 * a4;
+  // Estrin's scheme (pairs of terms, then powers a^4 and a^8): a shorter
+  // chain of dependent operations than Horner's, on the simulator's critical
+  // path. Reciprocal constants, as a division by 24.0 is not turned into a
+  // multiplication without -ffast-math. Truncation errors below a^14 / 14!
+  // and a^13 / 13!: < 1e-17 for |a| < 0.25.
+  constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
+                   c12 = 1.0 / 479001600;
+  constexpr double s3 = -1.0 / 6, s5 = 1.0 / 120, s7 = -1.0 / 5040, s9 = 1.0 / 362880, s11 = -1.0 / 39916800;
+  const double c = (1.0 + c2 * a2) + a4 * (c4 + c6 * a2) + a8 * ((c8 + c10 * a2) + a4 * c12);
+  const double s = a * ((1.0 + s3 * a2) + a4 * (s5 + s7 * a2) + a8 * (s9 + s11 * a2));
   return {c, s};
 }
 
@@ -44,6 +50,24 @@ inline Vec2 turn_vector(double a) noexcept {
 inline double clamp_unit(double x) noexcept {
   if (std::isnan(x)) return 0.0;
   return std::clamp(x, -1.0, 1.0);
+}
+
+// The stream's 64-bit draws as a uniform random bit generator, for
+// Boost.Random's ziggurat normal distribution: one draw per deviate in
+// almost every case, several times cheaper than Rng::normal()'s polar method,
+// and stateless (no cached second deviate), so each reading's noise depends
+// only on the stream's position.
+struct Bits {
+  using result_type = std::uint64_t;
+  static constexpr result_type min() noexcept { return 0; }
+  static constexpr result_type max() noexcept { return ~result_type{0}; }
+  result_type operator()() noexcept { return rng.next_u64(); }
+  Rng& rng;
+};
+
+inline double standard_normal(Rng& rng) noexcept {
+  Bits bits{rng};
+  return boost::random::normal_distribution<double>()(bits);
 }
 
 const SimConfig& checked(const SimConfig& config) {
@@ -190,8 +214,18 @@ double Simulator::response(double distance) const noexcept {
   return e.c / (x * x - 2.0 * e.x0 * x + e.c);
 }
 
+void Simulator::wall_distances(Body& b) const noexcept {
+  const auto walls = arena_.walls();
+  for (std::size_t w = 0; w < walls.size(); ++w) b.wall_distance[w] = walls[w].signed_distance(b.position);
+}
+
 void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept {
-  const Body& b = bodies_[i];
+  Body b = bodies_[i];
+  wall_distances(b);
+  sense(i, b, out);
+}
+
+void Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept {
   const double r = config_.robot_radius;
   const auto walls = arena_.walls();
 
@@ -201,7 +235,7 @@ void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept 
   std::array<std::uint8_t, Arena::kMaxWalls> seen_walls;
   std::size_t wall_count = 0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
-    if (walls[w].signed_distance(b.position) < reach_) seen_walls[wall_count++] = static_cast<std::uint8_t>(w);
+    if (b.wall_distance[w] < reach_) seen_walls[wall_count++] = static_cast<std::uint8_t>(w);
   }
   const double see2 = (reach_ + r) * (reach_ + r);
   bool robot_near = false;
@@ -313,12 +347,12 @@ void Simulator::add_noise(SensorReadings& r, Rng& rng) const noexcept {
     // Multiplicative noise leaves a zero reading at zero: no draw needed,
     // which skips most draws (most sensors see nothing most of the time).
     for (double& v : r) {
-      if (v > 0.0) v = std::clamp(v * (1.0 + sigma * rng.normal()), 0.0, 1.0);
+      if (v > 0.0) v = std::clamp(v * (1.0 + sigma * standard_normal(rng)), 0.0, 1.0);
     }
   } else {
     const double sigma = config_.enki.noise / enki_raw0_;
     if (sigma <= 0.0) return;
-    for (double& v : r) v = std::clamp(v + sigma * rng.normal(), 0.0, 1.0);
+    for (double& v : r) v = std::clamp(v + sigma * standard_normal(rng), 0.0, 1.0);
   }
 }
 
@@ -327,19 +361,20 @@ void Simulator::accumulate(Body& b) const noexcept {
   const double turn = 0.5 * std::abs(b.command.left - b.command.right);
   b.sum_speed += speed;
   b.sum_turn += turn;
-  double most = 0.0;
-  for (std::size_t s = 0; s < kSensorCount; ++s) {
-    b.sum_readings[s] += b.readings[s];
-    most = std::max(most, b.readings[s]);
+  for (std::size_t s = 0; s < kSensorCount; ++s) b.sum_readings[s] += b.readings[s];
+  if (config_.fitness == FitnessVariant::per_step) {
+    const double most = *std::max_element(b.readings.begin(), b.readings.end());
+    b.sum_step_fitness += speed * (1.0 - std::sqrt(turn)) * (1.0 - most);
   }
-  if (config_.fitness == FitnessVariant::per_step) b.sum_step_fitness += speed * (1.0 - std::sqrt(turn)) * (1.0 - most);
 }
 
 void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcept {
   // Everyone senses the same instant before anyone moves.
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    read_sensors(i, bodies_[i].readings);
-    add_noise(bodies_[i].readings, rng);
+    Body& b = bodies_[i];
+    wall_distances(b);
+    sense(i, b, b.readings);
+    add_noise(b.readings, rng);
   }
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
@@ -348,19 +383,23 @@ void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcep
     accumulate(b);
   }
   ++steps_;
-  move(rng);
+  move(rng, true);
 }
 
 void Simulator::drive(std::span<const WheelCommand> commands, Rng& rng) noexcept {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_[i].command = {clamp_unit(commands[i].left), clamp_unit(commands[i].right)};
   }
-  move(rng);
+  move(rng, false);
 }
 
-void Simulator::move(Rng& rng) noexcept {
+void Simulator::move(Rng& rng, bool distances_known) noexcept {
   const double dt = config_.control_period / config_.substeps;
   const double slip = config_.slip;
+  const double near = config_.robot_radius + wall_slack_;
+  // Half a sub-step's turn per unit of wheel speed difference.
+  const double half_turn_rate = 0.5 * dt / config_.wheel_base;
+  const auto walls = arena_.walls();
   for (Body& b : bodies_) {
     double left = b.command.left * config_.v_max;
     double right = b.command.right * config_.v_max;
@@ -368,30 +407,108 @@ void Simulator::move(Rng& rng) noexcept {
       left *= rng.uniform(1.0 - slip, 1.0 + slip);
       right *= rng.uniform(1.0 - slip, 1.0 + slip);
     }
-    const double omega = (right - left) / config_.wheel_base;
     b.advance = 0.5 * (left + right) * dt;
-    b.half_turn = turn_vector(0.5 * omega * dt);
-  }
-  const double near = config_.robot_radius + wall_slack_;
-  for (Body& b : bodies_) {
+    const double half_angle = (right - left) * half_turn_rate;
+    b.half_turn = turn_vector(half_angle);
+    b.turn = rotate(b.half_turn, b.half_turn);
+    b.step_turn = turn_vector(config_.substeps * half_angle);  // q^n, for the closed form
+    // Newton's step towards unit length for the heading, applied with the
+    // step's last rotation: rounding cannot drift the heading's length.
+    b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
+    if (!distances_known) wall_distances(b);
     b.near_count = 0;
-    const auto walls = arena_.walls();
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (walls[w].signed_distance(b.position) < near) b.near_walls[b.near_count++] = static_cast<std::uint8_t>(w);
+      if (b.wall_distance[w] < near) b.near_walls[b.near_count++] = static_cast<std::uint8_t>(w);
     }
   }
-  bool all_walls = false;
-  for (int k = 0; k < config_.substeps; ++k) {
+  // A robot that no wall and no other robot can reach during this step moves
+  // freely: its sub-steps need no collision checks, and their sum has a closed
+  // form. With q the rotation by half a sub-step's turn (angle a) and n
+  // sub-steps, the midpoint headings are h q^(2k-1), k = 1..n, whose sum is
+  // h q^n sin(n a) / sin(a); sin(n a) / sin(a) is the Chebyshev polynomial
+  // U_(n-1)(cos a). The heading ends at h q^(2n). Two robots nearer than
+  // 2 r + wall_slack_ (more than both can travel towards each other) might
+  // touch and take the sub-step path.
+  const double apart = 2.0 * config_.robot_radius + wall_slack_;
+  const std::size_t n = bodies_.size();
+  std::size_t stepped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Body& b = bodies_[i];
+    b.free = b.near_count == 0;
+    for (std::size_t j = 0; j < n && b.free; ++j) {
+      const Vec2 d = bodies_[j].position - b.position;
+      b.free = j == i || dot(d, d) >= apart * apart;
+    }
+    if (!b.free) {
+      ++stepped;
+      continue;
+    }
+    const double cos_a = b.half_turn.x;
+    double u_prev = 1.0, u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
+    for (int k = 2; k < config_.substeps; ++k) {
+      const double next = 2.0 * cos_a * u - u_prev;
+      u_prev = u;
+      u = next;
+    }
+    const Vec2 qn = b.step_turn;
+    const Vec2 mid = rotate(b.heading, qn);
+    b.position += mid * (b.advance * u);
+    b.heading = rotate(mid, qn) * b.unit_fix;
+  }
+  // Sub-steps by the midpoint rule: sub-step k advances along the heading
+  // half-way through its turn, h q^(2k-1), each from the last by q^2.
+  if (n == 1 && stepped == 1) {
+    // Alone near a wall: each sub-step is followed by a push out of the walls
+    // it may touch (adjacent walls of the octagon meet at 135 degrees, so
+    // pushing out of one never pushes into another).
+    Body& b = bodies_[0];
+    const double r = config_.robot_radius;
+    Vec2 mid = rotate(b.heading, b.half_turn);
+    if (b.near_count == 1) {
+      // One wall: only the distance from it decides the pushes, so follow
+      // that one number (d <- max(r, d + advance along its normal)) and add
+      // the pushes to the position at the end.
+      const Wall& w = walls[b.near_walls[0]];
+      double d = b.wall_distance[b.near_walls[0]], pushed = 0.0;
+      Vec2 travel{};
+      for (int k = 0; k < config_.substeps; ++k) {
+        const Vec2 move = mid * b.advance;
+        travel += move;
+        d += dot(w.normal, move);
+        if (d < r) {
+          pushed += r - d;
+          d = r;
+        }
+        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
+      }
+      b.position += travel + w.normal * pushed;
+    } else {
+      for (int k = 0; k < config_.substeps; ++k) {
+        b.position += mid * b.advance;
+        for (std::size_t m = 0; m < b.near_count; ++m) {
+          const Wall& w = walls[b.near_walls[m]];
+          const double sd = w.signed_distance(b.position);
+          if (sd < r) b.position += w.normal * (r - sd);
+        }
+        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
+      }
+    }
+    b.heading = rotate(mid, b.half_turn) * b.unit_fix;
+  } else if (stepped > 0) {
+    for (Body& b : bodies_) b.mid = rotate(b.heading, b.half_turn);
+    bool all_walls = false;
+    for (int k = 0; k < config_.substeps; ++k) {
+      for (Body& b : bodies_) {
+        if (b.free) continue;
+        b.position += b.mid * b.advance;
+        if (k + 1 < config_.substeps) b.mid = rotate(b.mid, b.turn);
+      }
+      all_walls = resolve(all_walls);
+    }
     for (Body& b : bodies_) {
-      // Midpoint rule: advance along the heading half-way through the turn.
-      const Vec2 mid = rotate(b.heading, b.half_turn);
-      b.position += mid * b.advance;
-      b.heading = rotate(mid, b.half_turn);
+      if (!b.free) b.heading = rotate(b.mid, b.half_turn) * b.unit_fix;
     }
-    all_walls = resolve(all_walls);
   }
-  // One Newton step back to unit length stops rounding drift of the heading.
-  for (Body& b : bodies_) b.heading = b.heading * (0.5 * (3.0 - dot(b.heading, b.heading)));
 }
 
 void Simulator::resolve_collisions() noexcept { resolve(true); }

@@ -213,10 +213,17 @@ class Simulator {
     SensorReadings readings{};
     WheelCommand command;
     Vec2 half_turn{1.0, 0.0};  // rotation by half a sub-step's turn
+    Vec2 turn{1.0, 0.0};       // by a whole sub-step's turn
+    Vec2 mid{1.0, 0.0};        // heading at the current sub-step's midpoint
+    Vec2 step_turn{1.0, 0.0};  // by half a control step's turn
+    double unit_fix = 1.0;     // restores the heading's unit length
     double advance = 0.0;      // distance per sub-step
     // Walls this robot may touch during the current control step.
     std::array<std::uint8_t, Arena::kMaxWalls> near_walls{};
     std::uint8_t near_count = 0;
+    bool free = false;  // out of every other body's and wall's reach this step
+    // Signed distance of the centre from each wall's line, at the last sensing.
+    std::array<double, Arena::kMaxWalls> wall_distance{};
     // Fitness accumulators.
     double sum_speed = 0.0, sum_turn = 0.0, sum_step_fitness = 0.0;
     SensorReadings sum_readings{};
@@ -227,7 +234,11 @@ class Simulator {
   void accumulate(Body& b) const noexcept;
   void read_linear(const Body& b, const std::uint8_t* seen_walls, std::size_t wall_count, std::size_t self,
                    SensorReadings& out) const noexcept;
-  void move(Rng& rng) noexcept;  // one control step with each body's command
+  void wall_distances(Body& b) const noexcept;
+  void sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
+  // One control step with each body's command; distances_known: wall_distance
+  // is up to date for the current poses.
+  void move(Rng& rng, bool distances_known) noexcept;
   bool resolve(bool all_walls) noexcept;
 
   SimConfig config_;
