@@ -2,17 +2,37 @@
 // particles, ring k = 1, 8000 evaluations: the 2005 paper's setting), measured
 // through the real plugin boundary (Registry -> sphere and pso components ->
 // BudgetedObjective with a NoiseStack), next to a plain loop of the same update
-// rule written inline here: same Rng streams, same draw order, same boundary
-// rule (clamp and zero the velocity), the sphere evaluated inline.
+// rule written inline here: same Rng streams, same draw order (one 64-bit draw
+// per particle and dimension, r1 from its high and r2 from its low 32 bits),
+// same boundary rule (clamp and zero the velocity), the sphere evaluated inline.
+// When pagmo2 is found at configure time (NOISEBENCH_BENCH_PAGMO), the same
+// program also runs pagmo2's own PSO on a pagmo user-defined sphere-30.
 //
 //   pso/sphere/d:30/plugin   the plugin run, timed by Google Benchmark
 //   pso/sphere/d:30/hand     the hand-written loop
-//   pso/sphere/d:30/ratio    both, interleaved run by run and timed in thread
-//                            CPU time (fair on a busy machine); counters
-//                            plugin_ns, hand_ns (per evaluation), ratio =
-//                            plugin / hand, and identical (1 when both runs
+//   pso/sphere/d:30/pagmo2   pagmo::pso, variant 5 (pagmo's "canonical" PSO:
+//                            v <- w (v + eta1 r1 (p - x) + eta2 r2 (g - x)), r1
+//                            and r2 drawn per dimension, the rule above),
+//                            neighb_type 2 (lbest: a ring by index) with
+//                            neighb_param 2 (pagmo's radius k = neighb_param / 2
+//                            = 1 neighbour on each side), w = 0.6, eta1 = eta2
+//                            = 2.0, max_vel 0.5 (pagmo's default), memory false;
+//                            population 20, 400 generations, bounds
+//                            [-5.12, 5.12]^30. Its cost per evaluation counts
+//                            the problem's actual fevals (8020: the initial
+//                            population of 20, then 400 x 20), and includes
+//                            creating the population. pagmo draws and limits
+//                            velocities its own way, so its result differs.
+//                            Each pagmo run alternates with one plugin run,
+//                            both timed in thread CPU time; counters pagmo_ns,
+//                            plugin_ns (per evaluation) and pagmo_over_plugin
+//                            = pagmo_ns / plugin_ns.
+//   pso/sphere/d:30/ratio    plugin and hand, interleaved run by run and timed
+//                            in thread CPU time (fair on a busy machine);
+//                            counters plugin_ns, hand_ns (per evaluation),
+//                            ratio = plugin / hand, and identical (1 when both
 //                            end with the bit-identical best value).
-// Goal: ratio <= 1.1 and about 1 us per evaluation or less.
+// Goals: ratio <= 1.1 and pagmo_over_plugin >= 8.
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -20,10 +40,19 @@
 
 #include <benchmark/benchmark.h>
 
+#if defined(NOISEBENCH_BENCH_PAGMO)
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/pso.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/types.hpp>
+#endif
+
 #include <cstdint>
 #include <ctime>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -90,7 +119,9 @@ double hand_run() {
     }
     for (int i = 0; i < kSwarm; ++i) {
       for (int j = 0; j < kDim; ++j) {
-        const double r1 = algorithm.uniform(), r2 = algorithm.uniform();
+        const std::uint64_t u = algorithm.next_u64();
+        const double r1 = static_cast<double>(u >> 32) * 0x1p-32;
+        const double r2 = static_cast<double>(u & 0xFFFFFFFFu) * 0x1p-32;
         v(j, i) = w * (v(j, i) + pw * r1 * (p(j, i) - x(j, i)) + nw * r2 * (p(j, nbest[i]) - x(j, i)));
         x(j, i) += v(j, i);
         if (x(j, i) < lo || x(j, i) > hi) {
@@ -111,6 +142,32 @@ double hand_run() {
   }
   return fp.minCoeff();
 }
+
+#if defined(NOISEBENCH_BENCH_PAGMO)
+/// Sphere-30 as a pagmo user-defined problem.
+struct PagmoSphere {
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    double f = 0.0;
+    for (const double xi : x) f += xi * xi;
+    return {f};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(kDim, -5.12), pagmo::vector_double(kDim, 5.12)};
+  }
+};
+
+/// One run of pagmo2's PSO in the setting above; returns the evaluations the
+/// problem counted and stores the best value found.
+std::uint64_t pagmo_run(double& best) {
+  constexpr unsigned kGenerations = 400, kVariant = 5, kLbest = 2, kNeighbParam = 2;
+  const pagmo::algorithm algorithm{pagmo::pso(kGenerations, 0.6, 2.0, 2.0, 0.5, kVariant, kLbest, kNeighbParam,
+                                              false, static_cast<unsigned>(kSeed))};
+  pagmo::population pop{pagmo::problem{PagmoSphere{}}, kSwarm, static_cast<unsigned>(kSeed)};
+  pop = algorithm.evolve(pop);
+  best = pop.champion_f()[0];
+  return pop.get_problem().get_fevals();
+}
+#endif
 
 void report_per_eval(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kBudget);
@@ -142,6 +199,43 @@ double thread_seconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+#if defined(NOISEBENCH_BENCH_PAGMO)
+/// pagmo2's runs are what Google Benchmark times; between them the plugin runs
+/// once with the clock paused, so that both are timed in thread CPU time under
+/// the same conditions (counters pagmo_ns, plugin_ns, pagmo_over_plugin).
+void bm_pagmo(benchmark::State& state) {
+  try {
+    PluginRun run;
+    std::uint64_t evals = 0;
+    double best = 0.0, pagmo_s = 0, plugin_s = 0;
+    for (auto _ : state) {
+      const double t0 = thread_seconds();
+      evals += pagmo_run(best);
+      const double t1 = thread_seconds();
+      benchmark::DoNotOptimize(best);
+      state.PauseTiming();
+      const double t2 = thread_seconds();
+      benchmark::DoNotOptimize(run());
+      plugin_s += thread_seconds() - t2;
+      state.ResumeTiming();
+      pagmo_s += t1 - t0;
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(evals));
+    // Seconds (CPU) per evaluation, from the fevals pagmo's problem counted.
+    state.counters["per_eval"] =
+        benchmark::Counter(static_cast<double>(evals), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    const double pagmo_ns = pagmo_s / static_cast<double>(evals) * 1e9;
+    const double plugin_ns = plugin_s / static_cast<double>(state.iterations() * kBudget) * 1e9;
+    state.counters["pagmo_ns"] = pagmo_ns;
+    state.counters["plugin_ns"] = plugin_ns;
+    state.counters["pagmo_over_plugin"] = pagmo_ns / plugin_ns;
+    state.counters["best"] = best;
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+#endif
 
 void bm_ratio(benchmark::State& state) {
   try {
@@ -176,6 +270,9 @@ int main(int argc, char** argv) {
   const std::string family = "pso/sphere/d:" + std::to_string(kDim);
   benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark((family + "/hand").c_str(), bm_hand)->Unit(benchmark::kMicrosecond);
+#if defined(NOISEBENCH_BENCH_PAGMO)
+  benchmark::RegisterBenchmark((family + "/pagmo2").c_str(), bm_pagmo)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+#endif
   benchmark::RegisterBenchmark((family + "/ratio").c_str(), bm_ratio)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -56,12 +56,12 @@ noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
 
 NOISEBENCH_PLUGIN(plugin) {
   using noisebench::pso::schema;
-  plugin.optimizer("pso", "1.0.0", "standard PSO (Pugh et al. 2005): personal bests are never re-evaluated", schema(),
+  plugin.optimizer("pso", "1.1.0", "standard PSO (Pugh et al. 2005): personal bests are never re-evaluated", schema(),
                    factory("pso"));
-  plugin.optimizer("pso_min", "1.0.0",
+  plugin.optimizer("pso_min", "1.1.0",
                    "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = worst",
                    schema().with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}), factory("pso_min"));
-  plugin.optimizer("pso_avg", "1.0.0",
+  plugin.optimizer("pso_avg", "1.1.0",
                    "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
                    schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}), factory("pso_avg"));
 }

@@ -2,8 +2,10 @@
 // unsupervised robotic learning" (IEEE SIS 2005). Per particle i, dimension j,
 // with r1, r2 ~ U[0, 1] drawn per particle and per dimension:
 //   v_ij <- w * (v_ij + pw r1 (p_ij - x_ij) + nw r2 (p_n(i)j - x_ij)),  x_ij <- x_ij + v_ij
+// r1 and r2 are the high and low 32 bits of one 64-bit draw, over 2^32.
 // pso.hpp says more; docs/pso.md gives the choices where the paper is silent
-// (boundary rule, v_init, initial iteration) and the departures from it.
+// (boundary rule, v_init, initial iteration, the random coefficients) and the
+// departures from it.
 //
 // Everything the iteration loop touches is allocated before it starts:
 // positions, velocities and personal bests are D x N matrices (one particle
@@ -18,9 +20,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace noisebench::pso {
 
@@ -51,34 +58,103 @@ inline void keep_inside(double& x, double& v, double lo, double hi) noexcept {
   }
 }
 
-/// Moves every particle once. The boundary rule and whether the problem is
-/// bounded are template arguments, so that the inner loop carries no switch.
-/// The generator is copied into a local for the loop: its state then lives
-/// in registers instead of being written back to memory after every draw.
+/// The random coefficients of one particle and dimension come from one 64-bit
+/// draw u: r1 = k1 / 2^32 with k1 the high 32 bits of u, r2 = k2 / 2^32 with k2
+/// the low 32 bits, each uniform in [0, 1) on a grid of 2^-32. pw * r1 is
+/// computed as c1 * k1 with c1 = pw * 2^-32: scaling by a power of two is
+/// exact, so this is the same double as pw * (k1 * 2^-32) (for pw >= 2^-990;
+/// likewise nw * r2).
+struct Weights {
+  double w, c1, c2;  ///< w, pw * 2^-32, nw * 2^-32
+};
+
+inline double high_half(std::uint64_t u) noexcept { return static_cast<double>(static_cast<std::int64_t>(u >> 32)); }
+inline double low_half(std::uint64_t u) noexcept {
+  return static_cast<double>(static_cast<std::int64_t>(u & 0xFFFFFFFFu));
+}
+
+/// One coordinate: the update rule, then the boundary rule.
+template <Boundary Rule, bool Bounded>
+inline void move_one(double& x, double& v, double p, double g, std::uint64_t u, const Weights& k, double lo,
+                     double hi) noexcept {
+  const double a1 = k.c1 * high_half(u);
+  const double a2 = k.c2 * low_half(u);
+  double vj = k.w * (v + a1 * (p - x) + a2 * (g - x));
+  double xj = x + vj;
+  if constexpr (Bounded) {
+    if (!(xj >= lo && xj <= hi)) keep_inside<Rule>(xj, vj, lo, hi);
+  }
+  v = vj;
+  x = xj;
+}
+
+/// Moves every particle once. One 64-bit draw per particle and dimension, in
+/// the order i = 0..N-1, j = 0..D-1, gives its r1 and r2 (see Weights): one
+/// draw per pair halves the generator's work, which is most of the cost of a
+/// move.
+///
+/// The generator is a serial chain (each step needs the previous state), so
+/// the draws and the update share one loop, and the update of a coordinate
+/// runs while the generator's next step is in flight. With SSE2 two
+/// coordinates are updated per step in one register pair: the same operations
+/// in the same order as move_one, so the same doubles. The boundary rule and
+/// whether the problem is bounded are template arguments, so that the loop
+/// carries no switch; the generator is copied into a local so that its state
+/// can stay in registers.
 template <Boundary Rule, bool Bounded>
 void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const std::vector<int>& nbest,
                 const Settings& s, const Box* bounds, Rng& rng) noexcept {
   const Eigen::Index d = x.rows();
   const Eigen::Index n = x.cols();
-  const double w = s.w, pw = s.pw, nw = s.nw;
+  const Weights k{s.w, s.pw * 0x1.0p-32, s.nw * 0x1.0p-32};
   const double* lo = Bounded ? bounds->lower.data() : nullptr;
   const double* hi = Bounded ? bounds->upper.data() : nullptr;
+#if defined(__SSE2__)
+  // A 32-bit integer k as a double without a conversion instruction: the
+  // bits of 2^52 with k in the low mantissa are the double 2^52 + k.
+  const __m128i two52_bits = _mm_set1_epi64x(0x4330000000000000LL);
+  const __m128d two52 = _mm_set1_pd(0x1.0p52);
+  const __m128i low_mask = _mm_set1_epi64x(0xFFFFFFFFLL);
+  const __m128d wv = _mm_set1_pd(k.w), c1v = _mm_set1_pd(k.c1), c2v = _mm_set1_pd(k.c2);
+#endif
   Rng local = rng;
   for (Eigen::Index i = 0; i < n; ++i) {
     double* xi = x.col(i).data();
     double* vi = v.col(i).data();
     const double* pi = p.col(i).data();
     const double* gi = p.col(nbest[static_cast<std::size_t>(i)]).data();
-    for (Eigen::Index j = 0; j < d; ++j) {
-      const double r1 = local.uniform();
-      const double r2 = local.uniform();
-      double vj = w * (vi[j] + pw * r1 * (pi[j] - xi[j]) + nw * r2 * (gi[j] - xi[j]));
-      double xj = xi[j] + vj;
+    Eigen::Index j = 0;
+#if defined(__SSE2__)
+    for (; j + 2 <= d; j += 2) {
+      const std::uint64_t u0 = local.next_u64();
+      const std::uint64_t u1 = local.next_u64();
+      const __m128i uu = _mm_set_epi64x(static_cast<long long>(u1), static_cast<long long>(u0));
+      const __m128d h = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(_mm_srli_epi64(uu, 32), two52_bits)), two52);
+      const __m128d l = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(_mm_and_si128(uu, low_mask), two52_bits)), two52);
+      const __m128d a1 = _mm_mul_pd(c1v, h);
+      const __m128d a2 = _mm_mul_pd(c2v, l);
+      const __m128d xj = _mm_loadu_pd(xi + j);
+      const __m128d bracket =
+          _mm_add_pd(_mm_add_pd(_mm_loadu_pd(vi + j), _mm_mul_pd(a1, _mm_sub_pd(_mm_loadu_pd(pi + j), xj))),
+                     _mm_mul_pd(a2, _mm_sub_pd(_mm_loadu_pd(gi + j), xj)));
+      const __m128d vn = _mm_mul_pd(wv, bracket);
+      const __m128d xn = _mm_add_pd(xj, vn);
+      _mm_storeu_pd(vi + j, vn);
+      _mm_storeu_pd(xi + j, xn);
       if constexpr (Bounded) {
-        if (!(xj >= lo[j] && xj <= hi[j])) keep_inside<Rule>(xj, vj, lo[j], hi[j]);
+        const __m128d inside =
+            _mm_and_pd(_mm_cmpge_pd(xn, _mm_loadu_pd(lo + j)), _mm_cmple_pd(xn, _mm_loadu_pd(hi + j)));
+        if (_mm_movemask_pd(inside) != 3) {
+          for (Eigen::Index e = j; e < j + 2; ++e) {
+            if (!(xi[e] >= lo[e] && xi[e] <= hi[e])) keep_inside<Rule>(xi[e], vi[e], lo[e], hi[e]);
+          }
+        }
       }
-      vi[j] = vj;
-      xi[j] = xj;
+    }
+#endif
+    for (; j < d; ++j) {
+      move_one<Rule, Bounded>(xi[j], vi[j], pi[j], gi[j], local.next_u64(), k, Bounded ? lo[j] : 0.0,
+                              Bounded ? hi[j] : 0.0);
     }
   }
   rng = local;
@@ -227,7 +303,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   auto stop_reason = [&]() { return objective.stopped() && objective.remaining() > 0 ? "evaluation failed"
                                                                                      : "budget exhausted"; };
 
-  // --- iteration 1: the initial positions become the personal bests ---------
+  // --- iteration 0: the initial positions become the personal bests ---------
   const EvalResult first = objective.evaluate(x, fx);
   const Eigen::Index m0 = first.evaluated;
   if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
@@ -240,7 +316,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
     h.add(agg, fx[i]);
     believed[i] = h.value(agg, sense);
   }
-  result.iterations = 1;
+  result.iterations = 0;  // reported as iteration 0; `iterations` counts the moves after it
   if (!first.ok()) {
     // Partial swarm: the unevaluated particles have no personal best to report.
     const Eigen::Index b = best_index(believed, m0, sense);
@@ -250,7 +326,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   }
   report(n);
 
-  // --- iterations 2, 3, ...: move, evaluate, re-evaluate, compare -----------
+  // --- iterations 1, 2, ...: move, evaluate, re-evaluate, compare -----------
   while (!objective.stopped()) {
     hood.best(believed, sense, nbest);
     move(x, v, p, nbest, s_, bounds, ctx.algorithm);

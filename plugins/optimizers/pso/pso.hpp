@@ -11,6 +11,13 @@
 ///   v_ij <- w * ( v_ij + pw * r1 * (p_ij - x_ij) + nw * r2 * (p_n(i)j - x_ij) )
 ///   x_ij <- x_ij + v_ij
 ///
+/// r1 and r2 come from one 64-bit draw of the algorithm stream per particle
+/// and dimension (in the order i = 0..N-1, j = 0..D-1): r1 is its high 32 bits
+/// and r2 its low 32 bits, each divided by 2^32, so both are uniform in [0, 1)
+/// on a grid of 2^-32 (ample for a random weight). Drawing the generator once
+/// instead of twice per pair halves the generator's work, which is most of
+/// the cost of a move.
+///
 /// w multiplies the whole bracket (the paper's form, not the more common
 /// w * v + c1 r1 (...) + c2 r2 (...)). p_i is particle i's personal best and
 /// n(i) the neighbour (self included, see topology.hpp) whose personal best has
@@ -28,9 +35,11 @@
 /// Departures from the paper, all documented in docs/pso.md: the boundary rule
 /// for bounded problems (the paper does not state one), the velocity
 /// initialisation range `v_init`, the extra topologies (global, von Neumann),
-/// aggregations beyond worst and mean, and the initial iteration counted as
-/// iteration 1 (it evaluates the initial positions, which become the personal
-/// bests; it costs N evaluations even with re-evaluation).
+/// aggregations beyond worst and mean, and the initial iteration: reported as
+/// iteration 0, as core's Observer contract asks; it evaluates the initial
+/// positions, which become the personal bests, and costs N evaluations even
+/// with re-evaluation. OptimizerResult::iterations counts the iterations after
+/// it.
 #pragma once
 
 #include "topology.hpp"

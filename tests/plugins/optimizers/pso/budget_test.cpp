@@ -28,10 +28,11 @@ TEST(PsoBudget, StandardIterationsEvaluateTheSwarmAsOneBatch) {
     EXPECT_EQ(c.asked, 20);
     EXPECT_EQ(c.evaluated, 20);
   }
+  // Reported as iteration 0 (the initial swarm), then 1, ..., 399.
   ASSERT_EQ(out.reports.size(), 400u);
-  EXPECT_EQ(out.result.iterations, 400);
+  EXPECT_EQ(out.result.iterations, 399);
   for (std::size_t t = 0; t < out.reports.size(); ++t) {
-    EXPECT_EQ(out.reports[t].iteration, static_cast<std::int64_t>(t) + 1);
+    EXPECT_EQ(out.reports[t].iteration, static_cast<std::int64_t>(t));
     EXPECT_EQ(out.reports[t].evaluations, 20 * static_cast<std::int64_t>(t + 1));
   }
 }
@@ -39,7 +40,7 @@ TEST(PsoBudget, StandardIterationsEvaluateTheSwarmAsOneBatch) {
 TEST(PsoBudget, ReevaluatingIterationsCostExactlyTwoN) {
   for (const std::string opt : {"pso_min", "pso_avg"}) {
     const auto out = run_budget(opt, 8000);
-    // Initial iteration: N. Then positions (N) and personal bests (N) per iteration.
+    // Iteration 0 (the initial swarm): N. Then positions (N) and personal bests (N) per iteration.
     ASSERT_GE(out.calls.size(), 3u);
     EXPECT_EQ(out.calls[0].asked, 20);
     EXPECT_EQ(out.calls[0].evaluated, 20);
@@ -47,22 +48,25 @@ TEST(PsoBudget, ReevaluatingIterationsCostExactlyTwoN) {
       EXPECT_EQ(out.calls[c].asked, 20) << opt << " call " << c;
     }
     ASSERT_GE(out.reports.size(), 3u);
+    EXPECT_EQ(out.reports[0].iteration, 0);
     EXPECT_EQ(out.reports[0].evaluations, 20);
     for (std::size_t t = 1; t + 1 < out.reports.size(); ++t) {
-      EXPECT_EQ(out.reports[t].evaluations - out.reports[t - 1].evaluations, 40) << opt << " iteration " << t + 1;
+      EXPECT_EQ(out.reports[t].iteration, static_cast<std::int64_t>(t)) << opt;
+      EXPECT_EQ(out.reports[t].evaluations - out.reports[t - 1].evaluations, 40) << opt << " iteration " << t;
     }
-    // 20 + 199 * 40 = 7980; the last 20 move the swarm once more without re-evaluation.
-    EXPECT_EQ(out.result.iterations, 201) << opt;
+    // 20 + 199 * 40 = 7980; iteration 200 moves the swarm once more without re-evaluation.
+    EXPECT_EQ(out.result.iterations, 200) << opt;
+    EXPECT_EQ(out.reports.back().iteration, 200) << opt;
     EXPECT_EQ(out.reports.back().evaluations, 8000) << opt;
     EXPECT_EQ(out.used, 8000) << opt;
   }
 }
 
+// Iterations after the initial swarm (iteration 0), the last one possibly partial.
 std::int64_t expected_iterations(bool reevaluate, std::int64_t budget, std::int64_t n) {
-  if (budget <= 0) return 0;
-  if (budget <= n) return 1;
+  if (budget <= n) return 0;
   const std::int64_t per = reevaluate ? 2 * n : n;
-  return 1 + (budget - n + per - 1) / per;
+  return (budget - n + per - 1) / per;
 }
 
 TEST(PsoBudget, NeverExceededAndFullySpentForAnyBudget) {

@@ -150,7 +150,8 @@ TEST_P(PsoHistory, BelievedValueIsTheAggregateSinceBecomingPersonalBest) {
       const Eigen::Map<const Eigen::VectorXd> h(history.data(), static_cast<Eigen::Index>(history.size()));
       EXPECT_EQ(out.result.population_believed[i], agg.combine(h, noisebench::Sense::minimize))
           << "personal best " << i << " with " << history.size() << " evaluations, budget " << budget;
-      if (static_cast<std::int64_t>(history.size()) < out.result.iterations) ++replaced;
+      // Fewer evaluations than iterations 0..iterations: a history started after iteration 0.
+      if (static_cast<std::int64_t>(history.size()) <= out.result.iterations) ++replaced;
       if (history.size() > 1) ++reevaluated;
     }
   }
