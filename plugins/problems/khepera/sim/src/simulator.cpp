@@ -3,6 +3,7 @@
 #include <boost/random/normal_distribution.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -43,6 +44,20 @@ inline Vec2 turn_vector(double a) noexcept {
   const double c = (1.0 + c2 * a2) + a4 * (c4 + c6 * a2) + a8 * ((c8 + c10 * a2) + a4 * c12);
   const double s = a * ((1.0 + s3 * a2) + a4 * (s5 + s7 * a2) + a8 * (s9 + s11 * a2));
   return {c, s};
+}
+
+// The rotation r^n (n >= 1), by squaring.
+inline Vec2 power(Vec2 r, int n) noexcept {
+  Vec2 out = r;
+  bool first = true;
+  for (; n > 0; n >>= 1) {
+    if (n & 1) {
+      out = first ? r : rotate(out, r);
+      first = false;
+    }
+    if (n > 1) r = rotate(r, r);
+  }
+  return out;
 }
 
 // A command component clamped to [-1, 1]; NaN (a broken custom controller)
@@ -144,6 +159,14 @@ Simulator::Simulator(const SimConfig& config, std::size_t robots)
     ray_y_[s] = std::sin(a);
   }
   inv_range_ = 1.0 / range_;
+  const auto walls = arena_.walls();
+  for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) {
+    // Unused slots: a line no robot is ever near.
+    const bool used = w < walls.size();
+    wall_nx_[w] = used ? walls[w].normal.x : 0.0;
+    wall_ny_[w] = used ? walls[w].normal.y : 0.0;
+    wall_offset_[w] = used ? walls[w].offset : -1e300;
+  }
   // A robot travels at most v_max (1 + slip) control_period in a step and is
   // pushed back by walls by no more than that: twice it, plus a margin.
   wall_slack_ = 2.0 * config_.v_max * (1.0 + config_.slip) * config_.control_period + 1e-3;
@@ -215,8 +238,20 @@ double Simulator::response(double distance) const noexcept {
 }
 
 void Simulator::wall_distances(Body& b) const noexcept {
-  const auto walls = arena_.walls();
-  for (std::size_t w = 0; w < walls.size(); ++w) b.wall_distance[w] = walls[w].signed_distance(b.position);
+  // All kMaxWalls slots (unused ones are far away): a fixed-length loop the
+  // compiler vectorises.
+  const double px = b.position.x, py = b.position.y;
+  for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) {
+    b.wall_distance[w] = wall_nx_[w] * px + wall_ny_[w] * py - wall_offset_[w];
+  }
+}
+
+std::size_t Simulator::walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept {
+  unsigned mask = 0;
+  for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) mask |= static_cast<unsigned>(b.wall_distance[w] < limit) << w;
+  std::size_t count = 0;
+  for (; mask != 0; mask &= mask - 1) out[count++] = static_cast<std::uint8_t>(std::countr_zero(mask));
+  return count;
 }
 
 void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept {
@@ -233,10 +268,7 @@ void Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const n
   // nearer than reach_ + r, can be seen by any sensor. Most steps of a good
   // controller see nothing at all: then no ray is cast.
   std::array<std::uint8_t, Arena::kMaxWalls> seen_walls;
-  std::size_t wall_count = 0;
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    if (b.wall_distance[w] < reach_) seen_walls[wall_count++] = static_cast<std::uint8_t>(w);
-  }
+  const std::size_t wall_count = walls_within(b, reach_, seen_walls.data());
   const double see2 = (reach_ + r) * (reach_ + r);
   bool robot_near = false;
   for (std::size_t j = 0; j < bodies_.size() && !robot_near; ++j) {
@@ -411,15 +443,11 @@ void Simulator::move(Rng& rng, bool distances_known) noexcept {
     const double half_angle = (right - left) * half_turn_rate;
     b.half_turn = turn_vector(half_angle);
     b.turn = rotate(b.half_turn, b.half_turn);
-    b.step_turn = turn_vector(config_.substeps * half_angle);  // q^n, for the closed form
     // Newton's step towards unit length for the heading, applied with the
     // step's last rotation: rounding cannot drift the heading's length.
     b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
     if (!distances_known) wall_distances(b);
-    b.near_count = 0;
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (b.wall_distance[w] < near) b.near_walls[b.near_count++] = static_cast<std::uint8_t>(w);
-    }
+    b.near_count = static_cast<std::uint8_t>(walls_within(b, near, b.near_walls.data()));
   }
   // A robot that no wall and no other robot can reach during this step moves
   // freely: its sub-steps need no collision checks, and their sum has a closed
@@ -450,7 +478,7 @@ void Simulator::move(Rng& rng, bool distances_known) noexcept {
       u_prev = u;
       u = next;
     }
-    const Vec2 qn = b.step_turn;
+    const Vec2 qn = power(b.half_turn, config_.substeps);
     const Vec2 mid = rotate(b.heading, qn);
     b.position += mid * (b.advance * u);
     b.heading = rotate(mid, qn) * b.unit_fix;

@@ -215,7 +215,6 @@ class Simulator {
     Vec2 half_turn{1.0, 0.0};  // rotation by half a sub-step's turn
     Vec2 turn{1.0, 0.0};       // by a whole sub-step's turn
     Vec2 mid{1.0, 0.0};        // heading at the current sub-step's midpoint
-    Vec2 step_turn{1.0, 0.0};  // by half a control step's turn
     double unit_fix = 1.0;     // restores the heading's unit length
     double advance = 0.0;      // distance per sub-step
     // Walls this robot may touch during the current control step.
@@ -235,6 +234,9 @@ class Simulator {
   void read_linear(const Body& b, const std::uint8_t* seen_walls, std::size_t wall_count, std::size_t self,
                    SensorReadings& out) const noexcept;
   void wall_distances(Body& b) const noexcept;
+  // Writes the indices of the walls nearer than `limit` (by wall_distance) to
+  // `out`, in increasing order; returns their number.
+  std::size_t walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept;
   void sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
   // One control step with each body's command; distances_known: wall_distance
   // is up to date for the current poses.
@@ -248,6 +250,8 @@ class Simulator {
   std::array<Vec2, 3 * kSensorCount> ray_dirs_{};
   // The same for the linear model's single rays, and the mounts, as arrays.
   std::array<double, kSensorCount> mount_x_{}, mount_y_{}, ray_x_{}, ray_y_{};
+  // The walls' lines as arrays over all Arena::kMaxWalls slots.
+  std::array<double, Arena::kMaxWalls> wall_nx_{}, wall_ny_{}, wall_offset_{};
   int rays_per_sensor_ = 1;
   double range_ = 0.05;     // of the selected model
   double inv_range_ = 20.0;
