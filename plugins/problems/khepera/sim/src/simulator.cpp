@@ -26,10 +26,10 @@ std::string show(double v) {
 }
 
 // (cos a, sin a). The angles turned per sub-step are small (at most
-// 2 v_max dt / wheel_base ~ 0.1 rad with the defaults, four times that for a
-// whole step's closed form), where the series below is within two units in
-// the last place and several times cheaper than the library calls; larger
-// angles (unusual parameters) take the library.
+// 2 v_max (1 + slip) dt / wheel_base ~ 0.11 rad with the defaults, half that
+// for the half turns), where the series below is within two units in the
+// last place and several times cheaper than the library calls; larger angles
+// (unusual parameters) take the library.
 inline Vec2 turn_vector(double a) noexcept {
   if (std::abs(a) >= 0.25) return {std::cos(a), std::sin(a)};
   const double a2 = a * a, a4 = a2 * a2, a8 = a4 * a4;
