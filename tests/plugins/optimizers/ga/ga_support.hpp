@@ -2,7 +2,9 @@
 // observer, a recording objective and small in-test problems and noise.
 #pragma once
 
+#include "recording_objective.hpp"
 #include "recording_observer.hpp"
+#include "test_support.hpp"
 
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
@@ -21,38 +23,11 @@
 namespace ga_test {
 
 /// Every built plugin, loaded once per test binary.
-inline const noisebench::Registry& registry() {
-  static const auto* reg = [] {
-    auto* r = new noisebench::Registry();
-    r->load_directory(NOISEBENCH_TEST_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+inline const noisebench::Registry& registry() { return noisebench::test::bundled(); }
 
 using Report = noisebench::test::Report;
 using Recorder = noisebench::test::RecordingObserver;
-
-/// Forwards to another objective and keeps every batch's evaluated values.
-class RecordingObjective final : public noisebench::Objective {
- public:
-  explicit RecordingObjective(noisebench::Objective& inner) : inner_(inner) {}
-  const noisebench::ProblemInfo& info() const noexcept override { return inner_.info(); }
-  std::int64_t budget() const noexcept override { return inner_.budget(); }
-  std::int64_t used() const noexcept override { return inner_.used(); }
-  bool stopped() const noexcept override { return inner_.stopped(); }
-  noisebench::EvalResult evaluate(const noisebench::CandidatesRef& x, noisebench::ValuesRef out) noexcept override {
-    const auto r = inner_.evaluate(x, out);
-    batches.push_back(out.head(r.evaluated));
-    columns_requested.push_back(x.cols());
-    return r;
-  }
-  std::vector<Eigen::VectorXd> batches;
-  std::vector<Eigen::Index> columns_requested;
-
- private:
-  noisebench::Objective& inner_;
-};
+using RecordingObjective = noisebench::test::RecordingObjective;
 
 /// A deterministic "noise" that makes exactly one evaluation lucky: the
 /// `lucky`-th column ever evaluated (0-based) is observed `gain` better than

@@ -1,10 +1,12 @@
 // Running the real PSO plugin in-process: the registry over the built plugin
 // directory, the core BudgetedObjective and NoiseStack, and small in-test
-// doubles (an objective that logs every call, an observer that keeps every
-// report) that the PSO tests share.
+// doubles (an objective that records every call, an observer that keeps
+// every report) that the PSO tests share.
 #pragma once
 
+#include "recording_objective.hpp"
 #include "recording_observer.hpp"
+#include "test_support.hpp"
 
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
@@ -21,45 +23,17 @@
 namespace pso_test {
 
 /// Every plugin of the build tree, loaded once.
-inline const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_TEST_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+inline const noisebench::Registry& registry() { return noisebench::test::bundled(); }
 
 using Report = noisebench::test::Report;
 using RecordingObserver = noisebench::test::RecordingObserver;
-
-/// Forwards to another objective and logs each call (columns asked, evaluated).
-class LoggingObjective final : public noisebench::Objective {
- public:
-  explicit LoggingObjective(noisebench::Objective& inner) : inner_(inner) {}
-  const noisebench::ProblemInfo& info() const noexcept override { return inner_.info(); }
-  std::int64_t budget() const noexcept override { return inner_.budget(); }
-  std::int64_t used() const noexcept override { return inner_.used(); }
-  bool stopped() const noexcept override { return inner_.stopped(); }
-  noisebench::EvalResult evaluate(const noisebench::CandidatesRef& x, noisebench::ValuesRef out) noexcept override {
-    const auto r = inner_.evaluate(x, out);
-    calls.push_back({x.cols(), r.evaluated});
-    return r;
-  }
-  struct Call {
-    Eigen::Index asked, evaluated;
-  };
-  std::vector<Call> calls;
-
- private:
-  noisebench::Objective& inner_;
-};
+using RecordingObjective = noisebench::test::RecordingObjective;
 
 /// One finished run and what was seen along the way.
 struct Outcome {
   noisebench::OptimizerResult result;
   std::vector<Report> reports;
-  std::vector<LoggingObjective::Call> calls;
+  std::vector<RecordingObjective::Call> calls;
   std::int64_t used = 0;
   double true_value = 0;  ///< noise-free value of the recommendation (NaN without one)
 };
@@ -93,7 +67,7 @@ inline Outcome run(Setup setup) {
   Rng init(stream_seed(rs, Purpose::initialisation)), algorithm(stream_seed(rs, Purpose::algorithm));
   Rng problem_rng(stream_seed(rs, Purpose::problem)), noise_rng(stream_seed(rs, Purpose::noise));
   BudgetedObjective objective(*problem, info, noise, setup.budget, problem_rng, noise_rng);
-  LoggingObjective logged(objective);
+  RecordingObjective logged(objective);
   RecordingObserver observer;
   RunContext ctx{init, algorithm, observer};
 
