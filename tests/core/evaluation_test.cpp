@@ -121,3 +121,95 @@ TEST(NoiseStack, AppliesLayersInOrderAndLeavesTheTrueValueAlone) {
   p.evaluate_true(x, t);
   EXPECT_EQ(t[0], 5);
 }
+
+namespace {
+
+/// Writes only the first value of each batch: breaks the Problem contract.
+class WritesFirstOnly final : public Problem {
+ public:
+  ProblemInfo info() const override {
+    ProblemInfo i;
+    i.dimension = 1;
+    return i;
+  }
+  void evaluate(const CandidatesRef& x, ValuesRef out, Rng&) override {
+    if (x.cols() > 0) out[0] = x(0, 0);
+  }
+};
+
+/// Adds infinity to the last value.
+class LastInfinite final : public NoiseModel {
+ public:
+  void apply(const CandidatesRef&, ValuesRef values, Rng&) override {
+    values[values.size() - 1] += std::numeric_limits<double>::infinity();
+  }
+};
+
+}  // namespace
+
+TEST(Objective, AnEntryTheProblemLeavesUnwrittenFailsTheRun) {
+  WritesFirstOnly p;
+  NoiseStack none;
+  Rng r1(1), r2(2);
+  BudgetedObjective obj(p, p.info(), none, 100, r1, r2);
+  Eigen::MatrixXd x(1, 3);
+  x << 1, 2, 3;
+  Eigen::VectorXd f = Eigen::VectorXd::Constant(3, 7.0);  // stale values the optimizer's buffer held
+  const auto r = obj.evaluate(x, f);
+  EXPECT_EQ(r.status, EvalStatus::failed);
+  EXPECT_EQ(obj.failure(), "problem returned nan for candidate 1 of the batch");
+  EXPECT_TRUE(f.array().isNaN().all());
+  EXPECT_EQ(obj.used(), 0);
+}
+
+TEST(Objective, ABatchWithinTheBudgetIsEvaluatedInPlaceAndCounted) {
+  Linear p;
+  NoiseStack none;
+  Rng r1(1), r2(2);
+  BudgetedObjective obj(p, p.info(), none, 4, r1, r2);
+  // A view into a larger matrix (an optimizer's population, one column per call).
+  Eigen::MatrixXd pop(1, 4);
+  pop << 4, 3, 2, 1;
+  Eigen::VectorXd f(4);
+  for (Eigen::Index j = 0; j < 4; ++j) {
+    const auto r = obj.evaluate(pop.col(j), f.segment(j, 1));
+    EXPECT_EQ(r.evaluated, 1);
+    EXPECT_TRUE(r.ok());
+  }
+  EXPECT_EQ(f, (Eigen::VectorXd(4) << 4, 3, 2, 1).finished());
+  EXPECT_EQ(obj.used(), 4);
+  EXPECT_EQ(obj.batches(), 4);
+  Eigen::VectorXd g(1);
+  EXPECT_EQ(obj.evaluate(pop.col(0), g).status, EvalStatus::budget_exhausted);
+  EXPECT_TRUE(std::isnan(g[0]));
+  EXPECT_EQ(p.calls, 4);
+}
+
+TEST(Objective, ANonFiniteNoiseValueNamesTheLayer) {
+  Linear p;
+  NoiseStack stack;
+  stack.push(std::make_unique<Add>(1.0), "plus_one", p.info());
+  stack.push(std::make_unique<LastInfinite>(), "spike", p.info());
+  Rng r1(1), r2(2);
+  BudgetedObjective obj(p, p.info(), stack, 100, r1, r2);
+  Eigen::MatrixXd x(1, 2);
+  x << 1, 2;
+  Eigen::VectorXd f(2);
+  EXPECT_EQ(obj.evaluate(x, f).status, EvalStatus::failed);
+  EXPECT_EQ(obj.failure(), "noise 'spike' returned inf for candidate 1 of the batch");
+  EXPECT_TRUE(f.array().isNaN().all());
+}
+
+TEST(CheckFinite, PassesFiniteValuesAndNamesTheFirstBadOne) {
+  Eigen::VectorXd v(3);
+  v << 1, 2, 3;
+  EXPECT_NO_THROW(check_finite(v, "who"));
+  v[1] = -std::numeric_limits<double>::infinity();
+  v[2] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    check_finite(v, std::string("problem (assessment)"));
+    FAIL() << "no exception";
+  } catch (const EvaluationError& e) {
+    EXPECT_STREQ(e.what(), "problem (assessment) returned -inf for candidate 1 of the batch");
+  }
+}

@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace noisebench {
@@ -69,9 +70,20 @@ class BudgetedObjective final : public Objective {
   Rng& noise_rng_;
   bool failed_ = false;
   std::string failure_;
+
+  // Problem, finiteness check, noise stack on a batch within the budget.
+  void observe(const CandidatesRef& x, ValuesRef values);
 };
 
+namespace detail {
+/// Throws EvaluationError naming `who` and the first NaN or infinite value.
+[[noreturn]] void throw_not_finite(const ConstValuesRef& values, std::string_view who);
+}  // namespace detail
+
 /// Throws EvaluationError naming `who` when any value is NaN or infinite.
-void check_finite(const ConstValuesRef& values, const std::string& who);
+/// Inline and vectorised on the (usual) path where every value is finite.
+inline void check_finite(const ConstValuesRef& values, std::string_view who) {
+  if (!values.allFinite()) detail::throw_not_finite(values, who);
+}
 
 }  // namespace noisebench
