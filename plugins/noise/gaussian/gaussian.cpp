@@ -12,7 +12,15 @@ class Gaussian final : public noisebench::NoiseModel {
 
   void apply(const noisebench::CandidatesRef& /*x*/, noisebench::ValuesRef values, noisebench::Rng& rng) override {
     if (sigma_ == 0.0) return;
-    for (Eigen::Index i = 0; i < values.size(); ++i) values[i] += sigma_ * rng.normal();
+    // The stream and sigma as locals: a store to `values` cannot alias them,
+    // so the generator's state stays in registers across the loop (the
+    // stream's state is a double and integers, as the values are). The same
+    // draws in the same order: the values are unchanged.
+    noisebench::Rng local = rng;
+    const double sigma = sigma_;
+    double* v = values.data();
+    for (Eigen::Index i = 0, n = values.size(); i < n; ++i) v[i] += sigma * local.normal();
+    rng = local;
   }
 
  private:
