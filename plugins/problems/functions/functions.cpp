@@ -83,33 +83,43 @@ void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) {
 void evaluate_batch(Kind kind, const CandidatesRef& x, ValuesRef out) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   const Eigen::Index n = x.rows();
-  for (Eigen::Index j = 0; j < x.cols(); ++j) {
-    const auto c = x.col(j).array();
-    switch (kind) {
-      case Kind::sphere:
-        out[j] = c.square().sum();
-        break;
-      case Kind::rosenbrock: {
+  const Eigen::Index m = x.cols();
+  // One loop per function (the choice made once per batch, not per point):
+  // the batch loop is then as tight as a hand-written one.
+  switch (kind) {
+    case Kind::sphere:
+      for (Eigen::Index j = 0; j < m; ++j) out[j] = x.col(j).array().square().sum();
+      return;
+    case Kind::rosenbrock:
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const auto c = x.col(j).array();
         const auto head = c.head(n - 1);
         const auto tail = c.tail(n - 1);
         out[j] = (100.0 * (head.square() - tail).square() + (1.0 - head).square()).sum();
-        break;
       }
-      case Kind::rastrigin:
+      return;
+    case Kind::rastrigin:
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const auto c = x.col(j).array();
         out[j] = (c.square() - 10.0 * (two_pi * c).cos() + 10.0).sum();
-        break;
-      case Kind::griewank: {
+      }
+      return;
+    case Kind::griewank:
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const auto c = x.col(j).array();
         double prod = 1.0;
         for (Eigen::Index i = 0; i < n; ++i) prod *= std::cos(c[i] / std::sqrt(static_cast<double>(i + 1)));
         out[j] = 1.0 + c.square().sum() / 4000.0 - prod;
-        break;
       }
-      case Kind::ackley: {
-        const double dn = static_cast<double>(n);
+      return;
+    case Kind::ackley: {
+      const double dn = static_cast<double>(n);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const auto c = x.col(j).array();
         out[j] = -20.0 * std::exp(-0.2 * std::sqrt(c.square().sum() / dn)) - std::exp((two_pi * c).cos().sum() / dn) +
                  20.0 + std::numbers::e;
-        break;
       }
+      return;
     }
   }
 }
