@@ -28,8 +28,12 @@ Figure write_plot(const std::filesystem::path& report_dir, const PlotSpec& spec,
 /// The PNG terminal to write: "pngcairo" when gnuplot has it (or when not rendering), else "png".
 std::string png_terminal(const FigureOptions& o);
 
-/// Renders `figs` (scripts in `report_dir`/figures) with `o.processes` gnuplot
-/// processes side by side; sets `rendered`/`error` and appends problems to `notes`.
+/// `o.processes`, or the machine's cores when it is 0.
+unsigned gnuplot_processes(const FigureOptions& o);
+
+/// Renders `figs` (scripts in `report_dir`/figures) with gnuplot_processes(o)
+/// gnuplot processes side by side; sets `rendered`/`error` and appends
+/// problems to `notes`. The files are the same whatever the number.
 void render_figures(std::vector<Figure>& figs, const std::filesystem::path& report_dir, const FigureOptions& o,
                     std::vector<std::string>& notes);
 

@@ -278,6 +278,11 @@ std::string png_terminal(const FigureOptions& o) {
   return !o.render || gnuplot_has_pngcairo(o.gnuplot) ? "pngcairo" : "png";
 }
 
+unsigned gnuplot_processes(const FigureOptions& o) {
+  if (o.processes > 0) return o.processes;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
 void render_figures(std::vector<Figure>& figs, const fs::path& dir, const FigureOptions& o,
                     std::vector<std::string>& notes) {
   if (figs.empty()) return;
@@ -287,17 +292,31 @@ void render_figures(std::vector<Figure>& figs, const fs::path& dir, const Figure
     fs::remove(dir / f.svg, ec);
     fs::remove(dir / f.png, ec);
   }
-  // One gnuplot process per share of the scripts, run side by side.
-  const std::size_t procs = std::clamp<std::size_t>(o.processes, 1, figs.size());
-  std::vector<std::vector<std::string>> shares(procs);
-  for (std::size_t k = 0; k < figs.size(); ++k) shares[k % procs].push_back(figs[k].script.filename().string());
-  std::vector<int> rcs(procs, 0);
-  std::vector<std::string> errors(procs);
+  // The scripts in batches, one gnuplot process per batch (starting gnuplot
+  // costs about as much as a small figure), taken from a shared queue by
+  // `procs` threads so that a batch of slow figures does not hold the others
+  // up: about four batches per process. Every script starts with `reset` and
+  // names its own output files, so which process draws a figure, and after
+  // which other figures, does not change a byte of it.
+  const std::size_t procs = std::clamp<std::size_t>(gnuplot_processes(o), 1, figs.size());
+  const std::size_t per_batch = procs == 1 ? figs.size() : std::max<std::size_t>(1, figs.size() / (4 * procs));
+  std::vector<std::vector<std::string>> batches;
+  for (std::size_t k = 0; k < figs.size(); ++k) {
+    if (k % per_batch == 0) batches.emplace_back();
+    batches.back().push_back(figs[k].script.filename().string());
+  }
+  std::vector<int> rcs(batches.size(), 0);
+  std::vector<std::string> errors(batches.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t b; (b = next.fetch_add(1)) < batches.size();) {
+      rcs[b] = run_gnuplot(o.gnuplot, dir / "figures", batches[b], errors[b]);
+    }
+  };
   {
     std::vector<std::thread> pool;
-    for (std::size_t p = 0; p < procs; ++p) {
-      pool.emplace_back([&, p] { rcs[p] = run_gnuplot(o.gnuplot, dir / "figures", shares[p], errors[p]); });
-    }
+    for (std::size_t p = 1; p < std::min(procs, batches.size()); ++p) pool.emplace_back(work);
+    work();
     for (auto& t : pool) t.join();
   }
   for (int rc : rcs) {
@@ -343,7 +362,7 @@ std::vector<Figure> write_figures(const ResultsData& data, const std::vector<Com
   };
   {
     std::vector<std::thread> pool;
-    for (unsigned t = 1; t < std::max(1u, options.processes); ++t) pool.emplace_back(work);
+    for (unsigned t = 1; t < detail::gnuplot_processes(options); ++t) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
   }

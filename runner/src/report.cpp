@@ -61,6 +61,7 @@ void add_report_command(CLI::App& app, Globals& g) {
     int per_decade = -1;  // -1: not given
     std::string target_range, targets, budgets;
     bool no_anytime = false;
+    int jobs = -1;  // -1: not given (every core)
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
@@ -77,6 +78,8 @@ void add_report_command(CLI::App& app, Globals& g) {
   cmd->add_option("--targets", o->targets, "absolute target values V1,V2,... (replace the delta-f grid on every problem)");
   cmd->add_option("--budgets", o->budgets, "evaluation budgets B1,B2,... of the fixed-budget view (default: powers of ten)");
   cmd->add_flag("--no-anytime", o->no_anytime, "leave out the ERT, runtime ECDF and fixed-budget views");
+  cmd->add_option("-j,--jobs", o->jobs, "gnuplot processes and trace-reading threads (default: all cores); "
+                                        "the files are the same whatever the number");
   cmd->callback([&g, o] {
     const fs::path results(o->results);
     if (!fs::is_directory(results)) {
@@ -88,6 +91,11 @@ void add_report_command(CLI::App& app, Globals& g) {
     options.figures.render = !o->no_figures;
     options.figures.gnuplot = o->gnuplot;
     options.anytime_views = !o->no_anytime;
+    if (o->jobs != -1) {
+      if (o->jobs < 1) throw ConfigError(fmt::format("report: --jobs must be >= 1, got {}", o->jobs));
+      options.figures.processes = static_cast<unsigned>(o->jobs);
+      options.threads = static_cast<unsigned>(o->jobs);
+    }
     if (o->per_decade != -1) options.anytime.per_decade = o->per_decade;
     if (!o->target_range.empty()) {
       const auto r = number_list("--target-range", o->target_range);

@@ -46,7 +46,8 @@ struct FigureOptions {
   bool render = true;               ///< false: write data and scripts only
   std::string gnuplot = "gnuplot";  ///< executable (looked up on PATH)
   int width = 800, height = 500;    ///< pixels
-  unsigned processes = 2;           ///< gnuplot processes run side by side
+  unsigned processes = 0;           ///< gnuplot processes run side by side (0: one per core);
+                                    ///< the files are identical whatever the number
   std::string png_terminal;         ///< empty: "pngcairo" when gnuplot has it, else "png"
 };
 
