@@ -36,8 +36,25 @@ Schema schema() {
                       "initial velocities are uniform in +-(upper - lower) * v_init of the initialisation box")
             .at_least(0.0)
             .at_most(1.0));
-  s.add(Param::choice("boundary", "clamp_zero_velocity", {"clamp", "reflect", "clamp_zero_velocity"},
-                      "bounded problems: how a particle leaving the box is put back (unbounded problems: none)"));
+  s.add(Param::choice("boundary", "clamp_zero_velocity", {"clamp", "reflect", "clamp_zero_velocity", "none"},
+                      "bounded problems: how a particle leaving the box is put back; none: it flies on and is "
+                      "evaluated outside (the bounds only initialise)"));
+  s.add(Param::number("v_max", 0.0,
+                      "velocity clamp: |v_j| <= v_max (upper - lower) of the initialisation box after each update "
+                      "(0: no clamp; 0.5 is v_max = x_max on a box symmetric about 0)")
+            .at_least(0.0)
+            .at_most(100.0));
+  s.add(Param::boolean("neighbourhood_self", true,
+                       "a particle belongs to its own neighbourhood (false: only the others, e.g. ring: i-1 and i+1)"));
+  s.add(Param::choice("update", "synchronous", {"synchronous", "asynchronous"},
+                      "synchronous: bests updated after the whole swarm moved; asynchronous: particle by particle, "
+                      "each moved and evaluated alone (batches of one) and its bests updated at once"));
+  s.add(Param::choice("neighbourhood_best", "personal_best", {"personal_best", "position"},
+                      "the neighbourhood attractor: the neighbours' best personal best, or their current position "
+                      "of best observed value"));
+  s.add(Param::choice("coefficients", "per_dimension", {"per_dimension", "per_particle"},
+                      "random r1, r2: drawn per particle and dimension, or one pair per particle shared by its "
+                      "dimensions"));
   s.add(Param::boolean("reevaluate", false,
                        "re-evaluate every personal best each iteration (2N evaluations) and aggregate its history"));
   s.add(Param::aggregate("aggregate", "mean",

@@ -102,10 +102,10 @@ inline void move_one(double& x, double& v, double p, double g, std::uint64_t u, 
 /// carries no switch; the generator is copied into a local so that its state
 /// can stay in registers.
 template <Boundary Rule, bool Bounded>
-void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const std::vector<int>& nbest,
-                const Settings& s, const Box* bounds, Rng& rng) noexcept {
+void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
+                const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng, Eigen::Index first,
+                Eigen::Index last) noexcept {
   const Eigen::Index d = x.rows();
-  const Eigen::Index n = x.cols();
   const Weights k{s.w, s.pw * 0x1.0p-32, s.nw * 0x1.0p-32};
   const double* lo = Bounded ? bounds->lower.data() : nullptr;
   const double* hi = Bounded ? bounds->upper.data() : nullptr;
@@ -118,11 +118,11 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
   const __m128d wv = _mm_set1_pd(k.w), c1v = _mm_set1_pd(k.c1), c2v = _mm_set1_pd(k.c2);
 #endif
   Rng local = rng;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  for (Eigen::Index i = first; i < last; ++i) {
     double* xi = x.col(i).data();
     double* vi = v.col(i).data();
     const double* pi = p.col(i).data();
-    const double* gi = p.col(nbest[static_cast<std::size_t>(i)]).data();
+    const double* gi = g.col(nbest[static_cast<std::size_t>(i)]).data();
     Eigen::Index j = 0;
 #if defined(__SSE2__)
     for (; j + 2 <= d; j += 2) {
@@ -161,12 +161,62 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
 }
 
 template <Boundary Rule>
-void move_with(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const std::vector<int>& nbest,
-               const Settings& s, const Box* bounds, Rng& rng) noexcept {
+void move_with(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
+               const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng, Eigen::Index first,
+               Eigen::Index last) noexcept {
   if (bounds != nullptr) {
-    move_swarm<Rule, true>(x, v, p, nbest, s, bounds, rng);
+    move_swarm<Rule, true>(x, v, p, g, nbest, s, bounds, rng, first, last);
   } else {
-    move_swarm<Rule, false>(x, v, p, nbest, s, bounds, rng);
+    move_swarm<Rule, false>(x, v, p, g, nbest, s, bounds, rng, first, last);
+  }
+}
+
+/// The boundary rule chosen at run time (the general path below).
+inline void keep_inside(Boundary rule, double& x, double& v, double lo, double hi) noexcept {
+  switch (rule) {
+    case Boundary::clamp:
+      keep_inside<Boundary::clamp>(x, v, lo, hi);
+      break;
+    case Boundary::reflect:
+      keep_inside<Boundary::reflect>(x, v, lo, hi);
+      break;
+    case Boundary::clamp_zero_velocity:
+    case Boundary::none:  // never reached: `none` moves without bounds
+      keep_inside<Boundary::clamp_zero_velocity>(x, v, lo, hi);
+      break;
+  }
+}
+
+/// The general move, for the options the fast path above does not cover: a
+/// velocity clamp and per-particle coefficients. Scalar, the same draw order
+/// (particle by particle; per dimension: one 64-bit draw per coordinate, per
+/// particle: one per particle) and, for each coordinate, the same operations
+/// as move_one followed by the clamp of the new velocity to [-vmax_j, vmax_j]
+/// before the position moves.
+void move_general(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
+                  const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
+                  Rng& rng, Eigen::Index first, Eigen::Index last) noexcept {
+  const Eigen::Index d = x.rows();
+  const Weights k{s.w, s.pw * 0x1.0p-32, s.nw * 0x1.0p-32};
+  const bool per_particle = s.coefficients == Coefficients::per_particle;
+  const bool limited = vmax.size() == d;
+  for (Eigen::Index i = first; i < last; ++i) {
+    const Eigen::Index n = nbest[static_cast<std::size_t>(i)];
+    std::uint64_t u = per_particle ? rng.next_u64() : 0;
+    for (Eigen::Index j = 0; j < d; ++j) {
+      if (!per_particle) u = rng.next_u64();
+      const double a1 = k.c1 * high_half(u);
+      const double a2 = k.c2 * low_half(u);
+      const double xj0 = x(j, i);
+      double vj = k.w * (v(j, i) + a1 * (p(j, i) - xj0) + a2 * (g(j, n) - xj0));
+      if (limited) vj = std::clamp(vj, -vmax[j], vmax[j]);
+      double xj = xj0 + vj;
+      if (bounds != nullptr && !(xj >= bounds->lower[j] && xj <= bounds->upper[j])) {
+        keep_inside(s.boundary, xj, vj, bounds->lower[j], bounds->upper[j]);
+      }
+      v(j, i) = vj;
+      x(j, i) = xj;
+    }
   }
 }
 
@@ -227,17 +277,34 @@ class Sampler {
 
 void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p,
                     const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng) noexcept {
+  move_particles(x, v, p, p, nbest, s, bounds, Eigen::VectorXd(), rng, 0, x.cols());
+}
+
+void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
+                    const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
+                    Rng& rng, Eigen::Index first, Eigen::Index last) noexcept {
+  if (s.boundary == Boundary::none) bounds = nullptr;
+  if (s.coefficients != Coefficients::per_dimension || vmax.size() > 0) {
+    move_general(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
+    return;
+  }
   switch (s.boundary) {
     case Boundary::clamp:
-      move_with<Boundary::clamp>(x, v, p, nbest, s, bounds, rng);
+      move_with<Boundary::clamp>(x, v, p, g, nbest, s, bounds, rng, first, last);
       break;
     case Boundary::reflect:
-      move_with<Boundary::reflect>(x, v, p, nbest, s, bounds, rng);
+      move_with<Boundary::reflect>(x, v, p, g, nbest, s, bounds, rng, first, last);
       break;
     case Boundary::clamp_zero_velocity:
-      move_with<Boundary::clamp_zero_velocity>(x, v, p, nbest, s, bounds, rng);
+    case Boundary::none:  // bounds is null: no rule applies
+      move_with<Boundary::clamp_zero_velocity>(x, v, p, g, nbest, s, bounds, rng, first, last);
       break;
   }
+}
+
+Eigen::VectorXd velocity_limit(const Box& init, const Settings& s) {
+  if (!(s.v_max > 0.0)) return {};
+  return (init.upper - init.lower) * s.v_max;
 }
 
 Eigen::Index best_index(const Eigen::VectorXd& believed, Eigen::Index m, Sense sense) noexcept {
@@ -270,7 +337,8 @@ Boundary parse_boundary(const std::string& s) {
   if (s == "clamp") return Boundary::clamp;
   if (s == "reflect") return Boundary::reflect;
   if (s == "clamp_zero_velocity") return Boundary::clamp_zero_velocity;
-  throw ParameterError("pso: boundary must be one of clamp, reflect, clamp_zero_velocity, got \"" + s + "\"");
+  if (s == "none") return Boundary::none;
+  throw ParameterError("pso: boundary must be one of clamp, reflect, clamp_zero_velocity, none, got \"" + s + "\"");
 }
 
 Settings Settings::from_json(const nlohmann::json& p) {
@@ -286,6 +354,13 @@ Settings Settings::from_json(const nlohmann::json& p) {
   s.reevaluate = p.at("reevaluate").get<bool>();
   s.aggregate = Aggregation::parse(p.at("aggregate"));
   s.samples = p.contains("samples") ? p.at("samples").get<int>() : 1;
+  s.v_max = p.at("v_max").get<double>();
+  s.neighbourhood_self = p.at("neighbourhood_self").get<bool>();
+  s.update = p.at("update").get<std::string>() == "asynchronous" ? Update::asynchronous : Update::synchronous;
+  s.neighbourhood_best =
+      p.at("neighbourhood_best").get<std::string>() == "position" ? Attractor::position : Attractor::personal_best;
+  s.coefficients = p.at("coefficients").get<std::string>() == "per_particle" ? Coefficients::per_particle
+                                                                              : Coefficients::per_dimension;
   return s;
 }
 
@@ -343,10 +418,20 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   const Aggregation& agg = s_.aggregate;
 
   // --- everything the loop uses, allocated once -----------------------------
-  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours);
+  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
   Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
   Eigen::VectorXd fx(n), fp(n), believed(n);
   Sampler sampler(d, n, s_.samples);
+  const bool asynchronous = s_.update == Update::asynchronous;
+  const bool follow_positions = s_.neighbourhood_best == Attractor::position;
+  const Eigen::VectorXd vmax = velocity_limit(init, s_);
+  // Synchronous moves towards positions need the positions before the move.
+  Eigen::MatrixXd before(follow_positions && !asynchronous ? d : 0, follow_positions && !asynchronous ? n : 0);
+  // Asynchronous updates evaluate one particle at a time.
+  Sampler single(d, 1, s_.samples);
+  Eigen::MatrixXd one(asynchronous ? d : 0, asynchronous ? 1 : 0);
+  // The position's observation (f1, its samples s1) and the personal best's (f2, s2).
+  Eigen::VectorXd f1(1), s1(s_.samples > 1 ? s_.samples : 0), f2(1), s2(s_.samples > 1 ? s_.samples : 0);
   // Every sample of the positions' and the personal bests' last batches (k > 1 only).
   Eigen::VectorXd sx(s_.samples > 1 ? n * s_.samples : 0), sp(s_.reevaluate && s_.samples > 1 ? n * s_.samples : 0);
   std::vector<int> nbest(static_cast<std::size_t>(n), 0);
@@ -396,10 +481,69 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   }
   report(n);
 
+  // A better observation replaces particle i's personal best.
+  auto compare = [&](Eigen::Index i, const Eigen::VectorXd& f, const Eigen::VectorXd& samples, Eigen::Index at,
+                     const Sampler& from) {
+    if (!noisebench::better(sense, f[at], believed[i])) return;
+    p.col(i) = x.col(i);
+    if (s_.reevaluate) {
+      auto& h = history[static_cast<std::size_t>(i)];
+      h.reset();
+      from.add(h, agg, f, samples, at);
+      believed[i] = h.value(agg, sense);
+    } else {
+      believed[i] = f[at];
+    }
+  };
+
+  // --- asynchronous: particle by particle, move, evaluate, re-evaluate, compare
+  // Particle i's neighbourhood best is chosen just before it moves, from the
+  // bests as they are after particles 0 .. i-1 of this iteration.
+  while (asynchronous && !objective.stopped()) {
+    Eigen::Index m = 0;
+    bool more = true;
+    for (Eigen::Index i = 0; i < n && more; ++i) {
+      nbest[static_cast<std::size_t>(i)] =
+          follow_positions ? hood.best_of(static_cast<int>(i), fx, sense) : hood.best_of(static_cast<int>(i), believed, sense);
+      move_particles(x, v, p, follow_positions ? x : p, nbest, s_, bounds, vmax, ctx.algorithm, i, i + 1);
+      one.col(0) = x.col(i);
+      const EvalResult moved = single.observe(objective, one, f1, s1);
+      if (moved.evaluated == 0) {
+        more = false;
+        break;
+      }
+      fx[i] = f1[0];
+      ++m;
+      more = moved.ok();
+      if (s_.reevaluate && more && !objective.stopped()) {
+        one.col(0) = p.col(i);
+        const EvalResult again = single.observe(objective, one, f2, s2);
+        if (again.evaluated == 1) {
+          auto& h = history[static_cast<std::size_t>(i)];
+          single.add(h, agg, f2, s2, 0);
+          believed[i] = h.value(agg, sense);
+        }
+        more = again.ok();
+      }
+      compare(i, f1, s1, 0, single);
+      if (objective.stopped()) more = false;
+    }
+    if (m == 0) break;
+    ++result.iterations;
+    report(m);
+    if (!more) break;
+  }
+
   // --- iterations 1, 2, ...: move, evaluate, re-evaluate, compare -----------
-  while (!objective.stopped()) {
-    hood.best(believed, sense, nbest);
-    move_particles(x, v, p, nbest, s_, bounds, ctx.algorithm);
+  while (!asynchronous && !objective.stopped()) {
+    if (follow_positions) {
+      hood.best(fx, sense, nbest);
+      before = x;
+      move_particles(x, v, p, before, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
+    } else {
+      hood.best(believed, sense, nbest);
+      move_particles(x, v, p, p, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
+    }
 
     const EvalResult moved = sampler.observe(objective, x, fx, sx);
     const Eigen::Index m = moved.evaluated;
@@ -416,18 +560,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
       more = again.ok();
     }
 
-    for (Eigen::Index i = 0; i < m; ++i) {
-      if (!noisebench::better(sense, fx[i], believed[i])) continue;
-      p.col(i) = x.col(i);
-      if (s_.reevaluate) {
-        auto& h = history[static_cast<std::size_t>(i)];
-        h.reset();
-        sampler.add(h, agg, fx, sx, i);
-        believed[i] = h.value(agg, sense);
-      } else {
-        believed[i] = fx[i];
-      }
-    }
+    for (Eigen::Index i = 0; i < m; ++i) compare(i, fx, sx, i, sampler);
     ++result.iterations;
     report(m);
     if (!more) break;

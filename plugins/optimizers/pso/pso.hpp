@@ -60,9 +60,28 @@ enum class Boundary {
   clamp,                ///< clamp the position, keep the velocity
   reflect,              ///< mirror the position at the wall, reverse that velocity component
   clamp_zero_velocity,  ///< clamp the position and zero that velocity component
+  none,                 ///< no rule: particles fly outside the bounds and are evaluated there
 };
 
-/// Parses "clamp", "reflect", "clamp_zero_velocity".
+/// When personal and neighbourhood bests are updated (`update`).
+enum class Update {
+  synchronous,   ///< after the whole swarm has moved and been evaluated
+  asynchronous,  ///< particle by particle, as soon as each is evaluated
+};
+
+/// What a particle's neighbourhood attractor is (`neighbourhood_best`).
+enum class Attractor {
+  personal_best,  ///< the neighbours' personal best of best believed value
+  position,       ///< the neighbours' current position of best observed value
+};
+
+/// How the random coefficients r1, r2 are drawn (`coefficients`).
+enum class Coefficients {
+  per_dimension,  ///< afresh for every particle and dimension
+  per_particle,   ///< one pair per particle and iteration, shared by its dimensions
+};
+
+/// Parses "clamp", "reflect", "clamp_zero_velocity", "none".
 Boundary parse_boundary(const std::string& s);
 
 /// Resolved parameters of one PSO instance.
@@ -78,6 +97,11 @@ struct Settings {
   bool reevaluate = false;
   Aggregation aggregate = Aggregation::mean();
   int samples = 1;  ///< evaluations per position and iteration (pso_er's `samples`; 1 elsewhere)
+  double v_max = 0.0;  ///< velocity clamp, fraction of the initialisation box's width (0: none)
+  bool neighbourhood_self = true;
+  Update update = Update::synchronous;
+  Attractor neighbourhood_best = Attractor::personal_best;
+  Coefficients coefficients = Coefficients::per_dimension;
 
   /// From parameters resolved against `schema()` (every field present;
   /// `samples` only in pso_er's schema, 1 when absent).
@@ -102,9 +126,26 @@ void initialise(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Box& init, const B
 
 /// Moves every particle once: the update rule with one 64-bit draw of `rng`
 /// per particle and dimension, then the boundary rule (bounded problems).
-/// `nbest[i]` is the column of p that particle i follows.
+/// `nbest[i]` is the column of p that particle i follows. Equivalent to the
+/// general form below with g = p, no velocity limit and every particle.
 void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p,
                     const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng) noexcept;
+
+/// Moves particles first .. last - 1 once: particle i is pulled towards its
+/// personal best p.col(i) and its neighbourhood attractor g.col(nbest[i]) (g
+/// may be p, x itself or a copy of the positions); the new velocity is
+/// clamped to +-vmax (per dimension; empty: no limit) before the position
+/// moves; then the boundary rule (none with `boundary: none` or without
+/// bounds). Draws: per dimension, one 64-bit draw per particle and dimension;
+/// per particle, one per particle. Moving 0..k-1 then k..N-1 draws exactly
+/// what moving 0..N-1 at once does.
+void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
+                    const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
+                    Rng& rng, Eigen::Index first, Eigen::Index last) noexcept;
+
+/// The per-dimension velocity limit v_max (upper - lower) of the
+/// initialisation box; empty when `v_max` is 0 (no limit).
+Eigen::VectorXd velocity_limit(const Box& init, const Settings& s);
 
 /// Index of the best of the first m believed values (ties: lowest index).
 Eigen::Index best_index(const Eigen::VectorXd& believed, Eigen::Index m, Sense sense) noexcept;

@@ -90,6 +90,14 @@ PsoOcba::PsoOcba(std::string name, const nlohmann::json& params)
   if (s_.reevaluate) {
     throw ParameterError(name_ + ": reevaluate must be false (OCBA decides which candidates are sampled again), got true");
   }
+  if (s_.update != Update::synchronous) {
+    throw ParameterError(name_ + ": update must be \"synchronous\" (OCBA allocates samples over the whole swarm's "
+                         "candidates), got \"asynchronous\"");
+  }
+  if (s_.neighbourhood_best != Attractor::personal_best) {
+    throw ParameterError(name_ + ": neighbourhood_best must be \"personal_best\" (OCBA ranks personal bests), got "
+                         "\"position\"");
+  }
   if (s_.aggregate.kind() != Aggregation::Kind::mean) {
     throw ParameterError(name_ + ": aggregate must be \"mean\" (OCBA compares sample means), got " +
                          show_value(params.at("aggregate")));
@@ -108,11 +116,14 @@ OptimizerResult PsoOcba::run(Objective& objective, RunContext& ctx) {
   const bool by_neighbourhood = o_.scope == OcbaScope::neighbourhood && s_.topology != Topology::global;
 
   // --- everything the loop uses, allocated once -----------------------------
-  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours);
+  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
+  const Eigen::VectorXd vmax = velocity_limit(init, s_);
   std::vector<std::vector<int>> lists;
   if (by_neighbourhood) {
     lists.reserve(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) lists.push_back(neighbours(s_.topology, i, static_cast<int>(n), s_.neighbours));
+    for (int i = 0; i < n; ++i) {
+      lists.push_back(neighbours(s_.topology, i, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self));
+    }
   }
   Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
   Eigen::VectorXd believed(n), fx(n);  // personal bests' and positions' sample means
@@ -239,7 +250,7 @@ OptimizerResult PsoOcba::run(Objective& objective, RunContext& ctx) {
   // --- iterations 1, 2, ...: move, sample, allocate, compare ----------------
   while (!objective.stopped()) {
     hood.best(believed, sense, nbest);
-    move_particles(x, v, p, nbest, s_, bounds, ctx.algorithm);
+    move_particles(x, v, p, p, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
 
     EvalResult moved;
     const Eigen::Index m = sample_positions(moved);

@@ -12,9 +12,12 @@
 ///                largest divisor of N with R <= sqrt(N), C = N / R) and i sees
 ///                itself and its four grid neighbours (fewer when the torus is
 ///                thin: a prime N gives a 1 x N torus, i.e. a ring with k = 1).
-/// Every neighbourhood includes the particle itself, and its indices are
-/// sorted and distinct, so that ties between equal believed values go to the
-/// lowest index (deterministic and independent of the topology's layout).
+/// By default every neighbourhood includes the particle itself (`self` = true,
+/// the PSO plugin's `neighbourhood_self`); without it the particle is removed
+/// from its own list, unless it is alone (a swarm of one keeps itself). The
+/// indices are sorted and distinct, so that ties between equal believed values
+/// go to the lowest index (deterministic and independent of the topology's
+/// layout).
 ///
 /// Pure and header-only so that tests can check the index sets directly.
 ///
@@ -55,16 +58,17 @@ inline int von_neumann_rows(int n) {
   return rows;
 }
 
-/// The neighbourhood of particle `i` in a swarm of `n` (self included),
-/// sorted ascending without duplicates. `k` is the ring's reach on each side
-/// (ignored by the other topologies). Requires 0 <= i < n and k >= 1.
-inline std::vector<int> neighbours(Topology topology, int i, int n, int k) {
+/// The neighbourhood of particle `i` in a swarm of `n` (self included unless
+/// `self` is false and i has another neighbour), sorted ascending without
+/// duplicates. `k` is the ring's reach on each side (ignored by the other
+/// topologies). Requires 0 <= i < n and k >= 1.
+inline std::vector<int> neighbours(Topology topology, int i, int n, int k, bool self = true) {
   std::vector<int> out;
   switch (topology) {
     case Topology::global:
       out.resize(static_cast<std::size_t>(n));
       for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(j)] = j;
-      return out;
+      break;
     case Topology::ring: {
       // Reaching further than half the swarm would only repeat indices.
       const long long reach = std::min<long long>(k, n / 2);
@@ -88,18 +92,21 @@ inline std::vector<int> neighbours(Topology topology, int i, int n, int k) {
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  if (!self && out.size() > 1) out.erase(std::find(out.begin(), out.end(), i));
   return out;
 }
 
 /// Every particle's neighbourhood, stored flat; built once per run.
 class Neighbourhood {
  public:
-  Neighbourhood(Topology topology, int n, int k) : topology_(topology), n_(n) {
+  /// `self`: whether each particle belongs to its own neighbourhood.
+  Neighbourhood(Topology topology, int n, int k, bool self = true)
+      : topology_(topology), n_(n), whole_(topology == Topology::global && (self || n == 1)) {
     offsets_.reserve(static_cast<std::size_t>(n) + 1);
     offsets_.push_back(0);
-    if (topology != Topology::global) {
+    if (!whole_) {
       for (int i = 0; i < n; ++i) {
-        const auto nb = neighbours(topology, i, n, k);
+        const auto nb = neighbours(topology, i, n, k, self);
         indices_.insert(indices_.end(), nb.begin(), nb.end());
         offsets_.push_back(static_cast<int>(indices_.size()));
       }
@@ -113,7 +120,7 @@ class Neighbourhood {
   /// the best value in `values` (ties: lowest index). Allocation-free.
   template <class Values, class Out>
   void best(const Values& values, Sense sense, Out& best) const noexcept {
-    if (topology_ == Topology::global) {
+    if (whole_) {
       int b = 0;
       for (int j = 1; j < n_; ++j) {
         if (noisebench::better(sense, values[j], values[b])) b = j;
@@ -133,9 +140,32 @@ class Neighbourhood {
     }
   }
 
+  /// The best neighbour of particle i alone (ties: lowest index), from the
+  /// values as they are now: asynchronous updates call it particle by particle
+  /// while the values change.
+  template <class Values>
+  int best_of(int i, const Values& values, Sense sense) const noexcept {
+    if (whole_) {
+      int b = 0;
+      for (int j = 1; j < n_; ++j) {
+        if (noisebench::better(sense, values[j], values[b])) b = j;
+      }
+      return b;
+    }
+    const int begin = offsets_[static_cast<std::size_t>(i)];
+    const int end = offsets_[static_cast<std::size_t>(i) + 1];
+    int b = indices_[static_cast<std::size_t>(begin)];
+    for (int e = begin + 1; e < end; ++e) {
+      const int j = indices_[static_cast<std::size_t>(e)];
+      if (noisebench::better(sense, values[j], values[b])) b = j;
+    }
+    return b;
+  }
+
  private:
   Topology topology_;
   int n_;
+  bool whole_;  ///< global with self: one best for everyone, no table
   std::vector<int> offsets_;
   std::vector<int> indices_;
 };

@@ -59,7 +59,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadParam{{{"neighbours", 0}}, "neighbours must be an integer in [1, 1000000], got 0"},
         BadParam{{{"v_init", 1.5}}, "v_init must be a number in [0, 1], got 1.5"},
         BadParam{{{"v_init", -0.5}}, "v_init must be a number in [0, 1], got -0.5"},
-        BadParam{{{"boundary", "wrap"}}, "boundary must be one of clamp, reflect, clamp_zero_velocity, got \"wrap\""},
+        BadParam{{{"boundary", "wrap"}},
+                 "boundary must be one of clamp, reflect, clamp_zero_velocity, none, got \"wrap\""},
+        BadParam{{{"v_max", -0.5}}, "v_max must be a number in [0, 100], got -0.5"},
+        BadParam{{{"v_max", "x_max"}}, "v_max must be a number in [0, 100], got \"x_max\""},
+        BadParam{{{"neighbourhood_self", "no"}}, "neighbourhood_self must be true or false, got \"no\""},
+        BadParam{{{"update", "async"}},
+                 "update must be one of synchronous, asynchronous, got \"async\"; did you mean 'asynchronous'?"},
+        BadParam{{{"neighbourhood_best", "positions"}},
+                 "neighbourhood_best must be one of personal_best, position, got \"positions\"; did you mean "
+                 "'position'?"},
+        BadParam{{{"coefficients", "per_swarm"}},
+                 "coefficients must be one of per_dimension, per_particle, got \"per_swarm\"; did you mean "
+                 "'per_particle'?"},
         BadParam{{{"reevaluate", "yes"}}, "reevaluate must be true or false, got \"yes\""},
         BadParam{{{"reevaluate", 1}}, "reevaluate must be true or false, got 1"},
         BadParam{{{"aggregate", "avg"}},
@@ -86,7 +98,9 @@ TEST(PsoParams, PresetsDifferOnlyInTheirDefaults) {
   const json d = pso.resolve(nullptr, "pso", "", "");
   EXPECT_EQ(d, (json{{"swarm_size", 20}, {"w", 0.6}, {"pw", 2.0}, {"nw", 2.0}, {"topology", "ring"},
                      {"neighbours", 1}, {"v_init", 0.5}, {"boundary", "clamp_zero_velocity"},
-                     {"reevaluate", false}, {"aggregate", "mean"}}));
+                     {"reevaluate", false}, {"aggregate", "mean"}, {"v_max", 0.0}, {"neighbourhood_self", true},
+                     {"update", "synchronous"}, {"neighbourhood_best", "personal_best"},
+                     {"coefficients", "per_dimension"}}));
   json min_expected = d;
   min_expected["reevaluate"] = true;
   min_expected["aggregate"] = "worst";
@@ -100,7 +114,9 @@ TEST(PsoParams, EveryParameterOverridableInEveryPreset) {
   const json all = {{"swarm_size", 7},       {"w", 0.7},          {"pw", 1.5},
                     {"nw", 1.0},             {"topology", "von_neumann"}, {"neighbours", 3},
                     {"v_init", 0.0},         {"boundary", "reflect"},     {"reevaluate", false},
-                    {"aggregate", {{"power", "-inf"}}}};
+                    {"aggregate", {{"power", "-inf"}}},         {"v_max", 0.5},
+                    {"neighbourhood_self", false}, {"update", "asynchronous"}, {"neighbourhood_best", "position"},
+                    {"coefficients", "per_particle"}};
   for (const std::string component : {"pso", "pso_min", "pso_avg"}) {
     EXPECT_NO_THROW(registry().make_optimizer(component, all)) << component;
     EXPECT_NO_THROW(registry().make_optimizer(component, {{"aggregate", "median"}, {"topology", "global"}}));
