@@ -98,7 +98,7 @@ OptimizerResult Ga::run(Objective& objective, RunContext& ctx) {
     return tournament(believed.head(p), sense, s_.tournament_size, rng);
   };
 
-  const Mutation mutation(s_.mutation_probability, s_.mutation_range);
+  const Mutation mutation(s_.mutation_probability, s_.mutation_range, s_.mutation);
   const auto finish_child = [&](VectorRef child) {
     mutate(child, mutation, rng);
     if (bounds != nullptr) clamp_to(child, *bounds);
@@ -106,7 +106,7 @@ OptimizerResult Ga::run(Objective& objective, RunContext& ctx) {
 
   // Fills columns [P, 2P) with P children of the current parents.
   const auto breed = [&]() {
-    if (s_.selection == Selection::roulette) wheel.set(believed.head(p), sense, s_.roulette_epsilon);
+    if (s_.selection == Selection::roulette) wheel.set(believed.head(p), sense, s_.roulette_epsilon, s_.roulette_transform);
     for (Eigen::Index j = 0; j < p; j += 2) {
       const Eigen::Index a = select();
       const Eigen::Index b = select();

@@ -29,6 +29,7 @@
 #pragma once
 
 #include "operators.hpp"
+#include "selection.hpp"
 
 #include <noisebench/aggregation.hpp>
 #include <noisebench/optimizer.hpp>
@@ -53,6 +54,8 @@ struct GaSettings {
   Selection selection = Selection::roulette;
   int tournament_size = 2;
   double roulette_epsilon = 0.01;
+  RouletteTransform roulette_transform = RouletteTransform::scaled;
+  MutationScheme mutation = MutationScheme::per_gene;
   bool reevaluate = false;
   Aggregation aggregate = Aggregation::worst();
 

@@ -10,7 +10,8 @@
 ///               takes the other parent's gene.
 ///   arithmetic  alpha ~ U[0, 1) once per pair: c1 = alpha a + (1 - alpha) b,
 ///               c2 = (1 - alpha) a + alpha b.
-/// Mutation adds U[-r, r) to each gene independently with probability pm.
+/// Mutation adds U[-r, r) to each gene independently with probability pm
+/// (default `per_gene`; `per_individual` and `one_gene` see MutationScheme).
 /// Survival keeps the best `keep` of a pool of parents and children.
 #pragma once
 
@@ -66,22 +67,44 @@ inline void crossover(Crossover kind, const ConstVectorRef& a, const ConstVector
   }
 }
 
-/// Per-gene mutation: add U[-range, range) with probability `probability`.
+/// Where the mutation probability applies (the `mutation` parameter).
+enum class MutationScheme {
+  per_gene,        ///< each gene independently with probability pm
+  per_individual,  ///< with probability pm the child is mutated, then every gene
+  one_gene,        ///< with probability pm one gene, chosen uniformly, is mutated
+};
+
+/// Mutation: add U[-range, range) to the genes the scheme picks.
 struct Mutation {
-  Mutation(double probability, double range)
-      : probability(probability), range(range), log_q(std::log1p(-probability)) {}
+  Mutation(double probability, double range, MutationScheme scheme = MutationScheme::per_gene)
+      : probability(probability), range(range), log_q(std::log1p(-probability)), scheme(scheme) {}
   double probability;
   double range;
   double log_q;  ///< log(1 - probability); -inf when probability = 1
+  MutationScheme scheme;
 };
 
 /// Mutates each gene of `x` independently by `m`. Rather than one Bernoulli
 /// draw per gene, it draws the gap to the next mutated gene, which is
 /// geometric with parameter pm: the same distribution for a fraction of the
 /// draws (about 1 + D pm per child instead of D).
+///
+/// `per_individual` draws one uniform deviate per child (mutated when it is
+/// below pm), then one perturbation per gene; `one_gene` draws the same
+/// deviate, then the gene's index and its perturbation.
 inline void mutate(VectorRef x, const Mutation& m, Rng& rng) noexcept {
   if (m.probability <= 0.0) return;
   const Eigen::Index d = x.size();
+  if (m.scheme != MutationScheme::per_gene) {
+    if (!(rng.uniform() < m.probability)) return;
+    if (m.scheme == MutationScheme::per_individual) {
+      for (Eigen::Index i = 0; i < d; ++i) x[i] += rng.uniform(-m.range, m.range);
+    } else {
+      const auto i = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(d)));
+      x[i] += rng.uniform(-m.range, m.range);
+    }
+    return;
+  }
   for (Eigen::Index i = 0;; ++i) {
     // P(gap >= g) = (1 - pm)^g; 1 - u lies in (0, 1], so the log is finite,
     // and with pm = 1 every gap is 0.

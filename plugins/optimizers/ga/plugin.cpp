@@ -27,6 +27,9 @@ Schema schema() {
             .at_least(0.0)
             .at_most(1.0));
   s.add(Param::number("mutation_range", 0.5, "half-width r of the uniform mutation").at_least(0.0));
+  s.add(Param::choice("mutation", "per_gene", {"per_gene", "per_individual", "one_gene"},
+                      "where pm applies: each gene (per_gene), the child as a whole, then every gene is perturbed "
+                      "(per_individual), or the child, then one uniformly chosen gene (one_gene)"));
   s.add(Param::choice("selection", "roulette", {"roulette", "tournament"},
                       "parent selection: fitness-proportionate roulette wheel or tournament"));
   s.add(Param::integer("tournament_size", 2, "candidates per tournament (selection: tournament), at most P")
@@ -36,6 +39,9 @@ Schema schema() {
                       "roulette weight of the worst parent, in units of the parents' value spread")
             .above(0.0)
             .at_most(1000000.0));
+  s.add(Param::choice("roulette_transform", "scaled", {"scaled", "inverse", "rank"},
+                      "roulette weights from believed values: scaled |v - worst| / spread + epsilon, "
+                      "inverse 1 / (1 + |v - best|), or rank (best P, worst 1)"));
   s.add(Param::boolean("reevaluate", false, "evaluate the parents again every generation (GAmin)"));
   s.add(Param::aggregate("aggregate", "worst",
                          "how a re-evaluated parent's evaluations combine into its believed value"));
@@ -55,6 +61,14 @@ GaSettings GaSettings::from_json(const nlohmann::json& p, const std::string& com
   s.selection = p.at("selection").get<std::string>() == "tournament" ? Selection::tournament : Selection::roulette;
   s.tournament_size = p.at("tournament_size").get<int>();
   s.roulette_epsilon = p.at("roulette_epsilon").get<double>();
+  const auto transform = p.at("roulette_transform").get<std::string>();
+  s.roulette_transform = transform == "inverse" ? RouletteTransform::inverse
+                         : transform == "rank"  ? RouletteTransform::rank
+                                                : RouletteTransform::scaled;
+  const auto scheme = p.at("mutation").get<std::string>();
+  s.mutation = scheme == "per_individual" ? MutationScheme::per_individual
+               : scheme == "one_gene"     ? MutationScheme::one_gene
+                                          : MutationScheme::per_gene;
   s.reevaluate = p.at("reevaluate").get<bool>();
   try {
     s.aggregate = Aggregation::parse(p.at("aggregate"));

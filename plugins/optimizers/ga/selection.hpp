@@ -22,6 +22,16 @@
 /// selectable: it is picked (1 + epsilon) / epsilon = 101 times less often
 /// than the best.
 ///
+/// That transform is the default (`roulette_transform: scaled`). Two others
+/// that GA codes of the time used for minimisation are options:
+///
+///   inverse  w_i = 1 / (1 + |v_i - best|)     (the classic 1 / (1 + f), shifted
+///                                               so that the best parent has 1
+///                                               and negative values are allowed)
+///   rank     w_i = P - rank_i                 (linear ranking: the best of P
+///                                               parents gets P, the worst 1;
+///                                               ties ranked by index)
+///
 /// Example:
 ///   noisebench::ga::RouletteWheel wheel(20);
 ///   wheel.set(believed, noisebench::Sense::minimize, 0.01);
@@ -34,6 +44,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace noisebench::ga {
 
@@ -59,18 +70,66 @@ inline void roulette_weights(const ConstValuesRef& values, Sense sense, double e
   for (Eigen::Index i = 0; i < n; ++i) weights[i] = std::abs(values[i] - worst) / spread + epsilon;
 }
 
+/// How believed values become roulette weights (the `roulette_transform` parameter).
+enum class RouletteTransform { scaled, inverse, rank };
+
+/// The `inverse` transform: w_i = 1 / (1 + |v_i - best|). Non-finite spreads
+/// give every parent the weight 1.
+inline void inverse_weights(const ConstValuesRef& values, Sense sense, ValuesRef weights) noexcept {
+  const Eigen::Index n = values.size();
+  double best = values[0];
+  for (Eigen::Index i = 1; i < n; ++i) {
+    if (better(sense, values[i], best)) best = values[i];
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double gap = std::abs(values[i] - best);
+    weights[i] = std::isfinite(gap) ? 1.0 / (1.0 + gap) : 1.0;
+  }
+}
+
+/// The `rank` transform: the parent of rank r (0 = best; ties to the lower
+/// index) gets n - r. `order` must hold room for n indices. No allocation.
+inline void rank_weights(const ConstValuesRef& values, Sense sense, std::vector<Eigen::Index>& order,
+                         ValuesRef weights) {
+  const Eigen::Index n = values.size();
+  for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::sort(order.begin(), order.begin() + n, [&](Eigen::Index i, Eigen::Index j) {
+    if (values[i] != values[j]) return better(sense, values[i], values[j]);
+    return i < j;
+  });
+  for (Eigen::Index r = 0; r < n; ++r) weights[order[static_cast<std::size_t>(r)]] = static_cast<double>(n - r);
+}
+
 /// A roulette wheel over at most `capacity` candidates; `set` prepares it for
 /// one parent set, `spin` draws one index with probability w_i / sum w.
 class RouletteWheel {
  public:
   /// Allocates room for `capacity` candidates (the population size).
-  explicit RouletteWheel(Eigen::Index capacity) : cumulative_(capacity) {}
+  explicit RouletteWheel(Eigen::Index capacity)
+      : cumulative_(capacity), order_(static_cast<std::size_t>(capacity)) {}
 
-  /// Prepares the wheel for `values` (size <= capacity). No allocation.
+  /// Prepares the wheel for `values` (size <= capacity) with the default
+  /// (`scaled`) transform. No allocation.
   void set(const ConstValuesRef& values, Sense sense, double epsilon) noexcept {
+    set(values, sense, epsilon, RouletteTransform::scaled);
+  }
+
+  /// Prepares the wheel for `values` (size <= capacity) with `transform`
+  /// (`epsilon` is used by `scaled` only). No allocation.
+  void set(const ConstValuesRef& values, Sense sense, double epsilon, RouletteTransform transform) noexcept {
     n_ = values.size();
     auto w = cumulative_.head(n_);
-    roulette_weights(values, sense, epsilon, w);
+    switch (transform) {
+      case RouletteTransform::scaled:
+        roulette_weights(values, sense, epsilon, w);
+        break;
+      case RouletteTransform::inverse:
+        inverse_weights(values, sense, w);
+        break;
+      case RouletteTransform::rank:
+        rank_weights(values, sense, order_, w);
+        break;
+    }
     for (Eigen::Index i = 1; i < n_; ++i) w[i] += w[i - 1];
   }
 
@@ -93,6 +152,7 @@ class RouletteWheel {
 
  private:
   Eigen::VectorXd cumulative_;
+  std::vector<Eigen::Index> order_;  ///< the rank transform's scratch
   Eigen::Index n_ = 0;
 };
 

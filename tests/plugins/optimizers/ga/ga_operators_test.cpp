@@ -239,4 +239,92 @@ TEST(GaMutation, GenesMutateIndependentlyWithProbabilityPm) {
   EXPECT_LT(chi_square(observed, p, children), chi_square_critical_999(7));
 }
 
+// --- the options for the details the paper does not state -----------------
+
+TEST(GaRoulette, InverseTransformByHand) {
+  // Minimising 3, -2, 7.5, -10: best -10, weights 1 / (1 + |v + 10|).
+  Eigen::VectorXd v(4), w(4);
+  v << 3.0, -2.0, 7.5, -10.0;
+  noisebench::ga::inverse_weights(v, Sense::minimize, w);
+  EXPECT_DOUBLE_EQ(w[0], 1.0 / 14.0);
+  EXPECT_DOUBLE_EQ(w[1], 1.0 / 9.0);
+  EXPECT_DOUBLE_EQ(w[2], 1.0 / 18.5);
+  EXPECT_DOUBLE_EQ(w[3], 1.0);
+  // Maximising the same: best 7.5.
+  noisebench::ga::inverse_weights(v, Sense::maximize, w);
+  EXPECT_DOUBLE_EQ(w[2], 1.0);
+  EXPECT_DOUBLE_EQ(w[3], 1.0 / 18.5);
+}
+
+TEST(GaRoulette, RankTransformByHand) {
+  // Minimising 3, -2, 7.5, -10, -2: ranks (best first) 3, 1 and 4 tied at -2
+  // (lower index first), 0, 2 -> weights 5 - rank.
+  Eigen::VectorXd v(5), w(5);
+  v << 3.0, -2.0, 7.5, -10.0, -2.0;
+  std::vector<Eigen::Index> order(5);
+  noisebench::ga::rank_weights(v, Sense::minimize, order, w);
+  EXPECT_EQ(w, (Eigen::VectorXd(5) << 2, 4, 1, 5, 3).finished());
+  RouletteWheel wheel(5);
+  wheel.set(v, Sense::minimize, 0.01, noisebench::ga::RouletteTransform::rank);
+  EXPECT_DOUBLE_EQ(wheel.probability(3), 5.0 / 15.0);
+  EXPECT_DOUBLE_EQ(wheel.probability(2), 1.0 / 15.0);
+  // The scaled default is still what set() without a transform gives.
+  RouletteWheel plain(5);
+  plain.set(v, Sense::minimize, 0.01);
+  EXPECT_DOUBLE_EQ(plain.probability(2), 0.01 / (1.01 + 0.01 + (17.5 - 13.0) / 17.5 + 0.01 + 2 * (9.5 / 17.5 + 0.01)));
+}
+
+TEST(GaMutation, PerIndividualPerturbsEveryGeneOfAMutatedChild) {
+  // pm = 0.3: about 30% of children change, and a changed child has every gene changed.
+  const noisebench::ga::Mutation m(0.3, 0.5, noisebench::ga::MutationScheme::per_individual);
+  Rng rng(5);
+  int mutated = 0;
+  const int trials = 20000;
+  for (int t = 0; t < trials; ++t) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+    noisebench::ga::mutate(x, m, rng);
+    const auto changed = (x.array() != 0.0).count();
+    EXPECT_TRUE(changed == 0 || changed == 6) << changed;
+    if (changed == 6) ++mutated;
+    EXPECT_LE(x.cwiseAbs().maxCoeff(), 0.5);
+  }
+  EXPECT_NEAR(mutated / static_cast<double>(trials), 0.3, 0.015);
+}
+
+TEST(GaMutation, OneGenePerturbsExactlyOneGeneOfAMutatedChild) {
+  const noisebench::ga::Mutation m(0.5, 0.25, noisebench::ga::MutationScheme::one_gene);
+  Rng rng(6);
+  std::vector<long> per_gene(4, 0);
+  int mutated = 0;
+  const int trials = 20000;
+  for (int t = 0; t < trials; ++t) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(4);
+    noisebench::ga::mutate(x, m, rng);
+    const auto changed = (x.array() != 0.0).count();
+    ASSERT_LE(changed, 1);
+    if (changed == 1) {
+      ++mutated;
+      Eigen::Index i = 0;
+      x.cwiseAbs().maxCoeff(&i);
+      ++per_gene[static_cast<std::size_t>(i)];
+    }
+  }
+  EXPECT_NEAR(mutated / static_cast<double>(trials), 0.5, 0.02);
+  // The gene is uniform among the four.
+  EXPECT_LT(chi_square(per_gene, {0.25, 0.25, 0.25, 0.25}, mutated), chi_square_critical_999(3));
+}
+
+TEST(GaMutation, PerGeneIsTheDefaultAndUnchanged) {
+  // The same stream gives the same child with the default scheme and with
+  // per_gene named explicitly.
+  const noisebench::ga::Mutation a(0.2, 0.5), b(0.2, 0.5, noisebench::ga::MutationScheme::per_gene);
+  Rng r1(9), r2(9);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(30), y = Eigen::VectorXd::Zero(30);
+  noisebench::ga::mutate(x, a, r1);
+  noisebench::ga::mutate(y, b, r2);
+  EXPECT_EQ(x, y);
+  EXPECT_GT((x.array() != 0.0).count(), 1);
+  EXPECT_LT((x.array() != 0.0).count(), 30);
+}
+
 }  // namespace

@@ -40,6 +40,11 @@ TEST(GaParams, InvalidParametersAreRejectedWithTheirRule) {
       {{{"reevaluate", "yes"}}, "ga: reevaluate must be true or false, got \"yes\""},
       {{{"aggregate", "worstt"}}, "ga: aggregate must be one of worst, best, mean, median or {\"power\": s}"},
       {{{"populationsize", 20}}, "ga: unknown parameter 'populationsize'"},
+      {{{"mutation", "per_chromosome"}},
+       "ga: mutation must be one of per_gene, per_individual, one_gene, got \"per_chromosome\""},
+      {{{"mutation", 1}}, "ga: mutation must be one of per_gene, per_individual, one_gene, got 1"},
+      {{{"roulette_transform", "invers"}},
+       "ga: roulette_transform must be one of scaled, inverse, rank, got \"invers\"; did you mean 'inverse'?"},
       {{{"selection", "tournament"}, {"tournament_size", 30}},
        "ga: tournament_size must be <= population_size (20), got 30"},
   };
@@ -64,6 +69,8 @@ TEST(GaParams, PresetsDifferOnlyInReevaluationAndAggregation) {
   EXPECT_EQ(ga.find("mutation_probability")->default_value, 0.05);
   EXPECT_EQ(ga.find("mutation_range")->default_value, 0.5);
   EXPECT_EQ(ga.find("selection")->default_value, "roulette");
+  EXPECT_EQ(ga.find("mutation")->default_value, "per_gene");
+  EXPECT_EQ(ga.find("roulette_transform")->default_value, "scaled");
   EXPECT_EQ(ga.find("reevaluate")->default_value, false);
   EXPECT_EQ(ga_min.find("reevaluate")->default_value, true);
   EXPECT_EQ(ga_min.find("aggregate")->default_value, "worst");
@@ -133,6 +140,8 @@ TEST(GaDeterminism, FixedSeedsGiveBitIdenticalRunsForEveryVariant) {
       {"ga", {{"crossover", "arithmetic"}, {"selection", "tournament"}, {"tournament_size", 3}}},
       {"ga_min", {{"aggregate", "mean"}, {"population_size", 7}}},
       {"ga_min", {{"aggregate", "median"}, {"selection", "tournament"}}},
+      {"ga", {{"mutation", "per_individual"}, {"roulette_transform", "rank"}}},
+      {"ga_min", {{"mutation", "one_gene"}, {"roulette_transform", "inverse"}}},
   };
   for (const auto& v : variants) {
     SCOPED_TRACE(std::string(v.component) + " " + v.params.dump());
