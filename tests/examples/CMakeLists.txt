@@ -3,3 +3,9 @@
 add_test(NAME reproduce_pugh2005_quick
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh" "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
 set_tests_properties(reproduce_pugh2005_quick PROPERTIES TIMEOUT 600)
+
+# The ablation matrix validates, a reduced version runs, and its ranking and
+# paper-vs-ours view are written (tests/examples/ablation_quick.sh).
+add_test(NAME pugh2005_ablation_quick
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/ablation_quick.sh" "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
+set_tests_properties(pugh2005_ablation_quick PROPERTIES TIMEOUT 600)
