@@ -95,6 +95,20 @@ NOISEBENCH_PLUGIN(plugin) {
   plugin.optimizer("pso_avg", "1.1.0",
                    "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
                    schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}), factory("pso_avg"));
+  // The reproduction's configuration of the paper's PSO family (docs/reproduction.md, "Ablation"):
+  // the ring's neighbours are the particles on each side, velocities are clamped to x_max.
+  const nlohmann::json y2005 = {{"neighbourhood_self", false}, {"v_max", 0.5}};
+  plugin.optimizer("pso_2005", "1.0.0",
+                   "standard PSO as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005), factory("pso_2005"));
+  plugin.optimizer("pso_min_2005", "1.0.0",
+                   "pso_min as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}),
+                   factory("pso_min_2005"));
+  plugin.optimizer("pso_avg_2005", "1.0.0",
+                   "pso_avg as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}),
+                   factory("pso_avg_2005"));
   plugin.optimizer("pso_er", "1.0.0",
                    "PSO with equal resampling: every position evaluated `samples` times, believed value = mean",
                    er_schema(), factory("pso_er"));

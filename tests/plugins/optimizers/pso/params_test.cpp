@@ -9,6 +9,7 @@
 
 #include <ostream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -108,6 +109,21 @@ TEST(PsoParams, PresetsDifferOnlyInTheirDefaults) {
   json avg_expected = d;
   avg_expected["reevaluate"] = true;
   EXPECT_EQ(pso_avg.resolve(nullptr, "pso_avg", "", ""), avg_expected);
+}
+
+TEST(PsoParams, ReproductionPresetsChangeOnlyTheirTwoDefaults) {
+  // pso_2005, pso_min_2005, pso_avg_2005: pso, pso_min, pso_avg with the
+  // neighbours i-1, i+1 only and |v| <= x_max (docs/reproduction.md, "Ablation").
+  for (const auto& [preset, base] : {std::pair<std::string, std::string>{"pso_2005", "pso"},
+                                     {"pso_min_2005", "pso_min"},
+                                     {"pso_avg_2005", "pso_avg"}}) {
+    const auto& a = registry().get(preset, noisebench::ComponentKind::optimizer).schema;
+    const auto& b = registry().get(base, noisebench::ComponentKind::optimizer).schema;
+    json expected = b.resolve(nullptr, base, "", "");
+    expected["neighbourhood_self"] = false;
+    expected["v_max"] = 0.5;
+    EXPECT_EQ(a.resolve(nullptr, preset, "", ""), expected) << preset;
+  }
 }
 
 TEST(PsoParams, EveryParameterOverridableInEveryPreset) {
