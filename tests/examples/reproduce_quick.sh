@@ -40,4 +40,10 @@ done
 for problem in sphere rosenbrock rastrigin griewank; do
   grep -q "$problem" "$out/report/functions/report.md" || fail "functions: no table for $problem"
 done
+# The paper's Tables 3-6 beside ours: 4 functions x 6 noise levels x 5 algorithms.
+pvo=$out/report/paper-vs-ours
+[[ -f $pvo/paper-vs-ours.html && -f $pvo/distance.md ]] || fail "paper-vs-ours view missing"
+grep -q 'href="paper-vs-ours/paper-vs-ours.html"' "$out/report/index.html" || fail "index does not link paper vs ours"
+cells=$(grep -o 'class="\(far\|near\|na\)"' "$pvo/paper-vs-ours.html" | wc -l)
+[[ $cells -eq 120 ]] || fail "paper vs ours: $cells cells, expected 120"
 echo "reproduction report complete: $(find "$out/report" -type f | wc -l) files"
