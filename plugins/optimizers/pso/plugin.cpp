@@ -36,8 +36,25 @@ Schema schema() {
                       "initial velocities are uniform in +-(upper - lower) * v_init of the initialisation box")
             .at_least(0.0)
             .at_most(1.0));
-  s.add(Param::choice("boundary", "clamp_zero_velocity", {"clamp", "reflect", "clamp_zero_velocity"},
-                      "bounded problems: how a particle leaving the box is put back (unbounded problems: none)"));
+  s.add(Param::choice("boundary", "clamp_zero_velocity", {"clamp", "reflect", "clamp_zero_velocity", "none"},
+                      "bounded problems: how a particle leaving the box is put back; none: it flies on and is "
+                      "evaluated outside (the bounds only initialise)"));
+  s.add(Param::number("v_max", 0.0,
+                      "velocity clamp: |v_j| <= v_max (upper - lower) of the initialisation box after each update "
+                      "(0: no clamp; 0.5 is v_max = x_max on a box symmetric about 0)")
+            .at_least(0.0)
+            .at_most(100.0));
+  s.add(Param::boolean("neighbourhood_self", true,
+                       "a particle belongs to its own neighbourhood (false: only the others, e.g. ring: i-1 and i+1)"));
+  s.add(Param::choice("update", "synchronous", {"synchronous", "asynchronous"},
+                      "synchronous: bests updated after the whole swarm moved; asynchronous: particle by particle, "
+                      "each moved and evaluated alone (batches of one) and its bests updated at once"));
+  s.add(Param::choice("neighbourhood_best", "personal_best", {"personal_best", "position"},
+                      "the neighbourhood attractor: the neighbours' best personal best, or their current position "
+                      "of best observed value"));
+  s.add(Param::choice("coefficients", "per_dimension", {"per_dimension", "per_particle"},
+                      "random r1, r2: drawn per particle and dimension, or one pair per particle shared by its "
+                      "dimensions"));
   s.add(Param::boolean("reevaluate", false,
                        "re-evaluate every personal best each iteration (2N evaluations) and aggregate its history"));
   s.add(Param::aggregate("aggregate", "mean",
@@ -78,6 +95,20 @@ NOISEBENCH_PLUGIN(plugin) {
   plugin.optimizer("pso_avg", "1.1.0",
                    "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
                    schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}), factory("pso_avg"));
+  // The reproduction's configuration of the paper's PSO family (docs/reproduction.md, "Ablation"):
+  // the ring's neighbours are the particles on each side, velocities are clamped to x_max.
+  const nlohmann::json y2005 = {{"neighbourhood_self", false}, {"v_max", 0.5}};
+  plugin.optimizer("pso_2005", "1.0.0",
+                   "standard PSO as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005), factory("pso_2005"));
+  plugin.optimizer("pso_min_2005", "1.0.0",
+                   "pso_min as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}),
+                   factory("pso_min_2005"));
+  plugin.optimizer("pso_avg_2005", "1.0.0",
+                   "pso_avg as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}),
+                   factory("pso_avg_2005"));
   plugin.optimizer("pso_er", "1.0.0",
                    "PSO with equal resampling: every position evaluated `samples` times, believed value = mean",
                    er_schema(), factory("pso_er"));
