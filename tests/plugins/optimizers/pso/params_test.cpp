@@ -65,13 +65,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadParam{{{"v_max", -0.5}}, "v_max must be a number in [0, 100], got -0.5"},
         BadParam{{{"v_max", "x_max"}}, "v_max must be a number in [0, 100], got \"x_max\""},
         BadParam{{{"neighbourhood_self", "no"}}, "neighbourhood_self must be true or false, got \"no\""},
-        BadParam{{{"update", "async"}},
-                 "update must be one of synchronous, asynchronous, got \"async\"; did you mean 'asynchronous'?"},
+        BadParam{{{"update", "async"}}, "update must be one of synchronous, asynchronous, got \"async\""},
+        BadParam{{{"update", "asynchronus"}},
+                 "update must be one of synchronous, asynchronous, got \"asynchronus\"; did you mean 'asynchronous'?"},
         BadParam{{{"neighbourhood_best", "positions"}},
                  "neighbourhood_best must be one of personal_best, position, got \"positions\"; did you mean "
                  "'position'?"},
         BadParam{{{"coefficients", "per_swarm"}},
-                 "coefficients must be one of per_dimension, per_particle, got \"per_swarm\"; did you mean "
+                 "coefficients must be one of per_dimension, per_particle, got \"per_swarm\""},
+        BadParam{{{"coefficients", "per_partcle"}},
+                 "coefficients must be one of per_dimension, per_particle, got \"per_partcle\"; did you mean "
                  "'per_particle'?"},
         BadParam{{{"reevaluate", "yes"}}, "reevaluate must be true or false, got \"yes\""},
         BadParam{{{"reevaluate", 1}}, "reevaluate must be true or false, got 1"},

@@ -293,8 +293,11 @@ TEST(PsoVariants, AsynchronousUsesANeighboursNewPersonalBestWithinTheIteration) 
     const double x1 = async_run.points[1][0], x0_new = async_run.points[2][0];
     EXPECT_NEAR(async_run.points[3][0], x1 + 0.6 * (v1 + 2 * r1 * (x1 - x1) + 2 * r2 * (x0_new - x1)), 1e-12);
   }
-  // One particle per batch.
-  for (const auto size : async_run.batch_sizes) EXPECT_EQ(size, 1);
+  // Iteration 0 is one batch; then one particle per batch.
+  ASSERT_EQ(async_run.batch_sizes.size(), 3u);
+  EXPECT_EQ(async_run.batch_sizes[0], 2);
+  EXPECT_EQ(async_run.batch_sizes[1], 1);
+  EXPECT_EQ(async_run.batch_sizes[2], 1);
 
   const Trace sync_run = run_plugin(base(2), 1, 4, seed);
   expect_same_points(sync_run.points, sync_ref.run(4, seed));
@@ -395,7 +398,7 @@ TEST(PsoVariants, OcbaRefusesWhatItCannotDo) {
   auto rejection = [](const json& p) {
     try {
       registry().make_optimizer("pso_ocba", p);
-    } catch (const noisebench::ParameterError& e) {
+    } catch (const std::exception& e) {  // the loader reports a plugin's refusal as its own error type
       return std::string(e.what());
     }
     return std::string("accepted");
