@@ -232,7 +232,7 @@ std::vector<TracePoint> ResultsData::trace(const RunRecord& run) const {
   return parse_trace(slurp(file));
 }
 
-ResultsData load_results(const fs::path& dir, const Registry* registry) {
+ResultsData load_results(const fs::path& dir, const Registry* registry, bool skip_bad) {
   ResultsData d;
   d.dir = dir;
   const json cells = read_optional_json(dir / "cells.json");
@@ -299,7 +299,7 @@ ResultsData load_results(const fs::path& dir, const Registry* registry) {
   for (const auto& u : unavailable) {
     d.notes.push_back("sense of problem " + u + " unknown: taken as minimised");
   }
-  d.runs = ResultsStore::read_runs(dir);
+  d.runs = ResultsStore::read_runs(dir, {skip_bad, &d.notes, true});
   find_extras(d);
   return d;
 }

@@ -59,7 +59,7 @@ AnytimeOptions resolve_anytime_options(const nlohmann::json& matrix, const std::
 
 ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir, const Registry* registry,
                            const ReportOptions& options) {
-  const ResultsData data = load_results(results_dir, registry);
+  const ResultsData data = load_results(results_dir, registry, options.skip_bad);
   const AnytimeOptions anytime_options =
       resolve_anytime_options(data.matrix, (results_dir / "matrix.json").string(), options.anytime);
   const unsigned threads =

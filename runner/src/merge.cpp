@@ -25,6 +25,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -39,12 +40,21 @@ json read_store_file(const fs::path& dir, const char* name) {
   return read_json_file(p);
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.flush();
-  if (!out) throw Error(fmt::format("{}: write failed", path.string()));
+/// A string field of a manifest, "" when absent or not a string.
+std::string text_field(const json& manifest, const char* key) {
+  if (!manifest.is_object() || !manifest.contains(key) || !manifest.at(key).is_string()) return "";
+  return manifest.at(key).get<std::string>();
 }
+
+std::string read_text_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("merge: {}: cannot read", path.string()));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) { write_file_atomically(path, text); }
 
 void fsync_file(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -61,7 +71,14 @@ struct Kept {
   std::size_t source;
 };
 
-void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, Globals& g) {
+void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, Globals& g) {
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    throw ConfigError(fmt::format("merge: --out must be a directory, got a file: {}", out.string()));
+  }
+  fs::create_directories(out, ec);
+  if (ec) throw ConfigError(fmt::format("merge: cannot create the output directory {}: {}", out.string(), ec.message()));
+  const StoreLock lock(out, "merge");
   if (ResultsStore::exists(out)) {
     throw ConfigError(fmt::format("merge: --out {} already holds results; choose a new directory", out.string()));
   }
@@ -89,24 +106,62 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, G
     }
   }
 
+  for (const char* name : {"traces", "runs.jsonl", "runs.jsonl.tmp", "matrix.json", "cells.json", "manifest.json"}) {
+    if (fs::is_symlink(out / name, ec)) {
+      throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
+                                    "results directory: remove it or choose another --out",
+                                    (out / name).string()));
+    }
+  }
+  // Every store read and checked before anything is written.
+  std::vector<std::string> texts(dirs.size());
+  std::vector<StoreContents> contents(dirs.size());
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    texts[i] = read_text_file(dirs[i] / "runs.jsonl");
+    contents[i] = ResultsStore::check_lines(texts[i], StoreLayout::read(dirs[i]));
+    if (!contents[i].bad.empty()) {
+      if (!skip_bad) {
+        throw ConfigError(fmt::format("merge: {}; pass --skip-bad to merge without them",
+                                      ResultsStore::describe_bad(dirs[i] / "runs.jsonl", contents[i])));
+      }
+      skipped += contents[i].bad.size();
+    }
+  }
+
   fs::create_directories(out / "traces");
+  if (fs::is_symlink(out / "traces", ec)) {
+    throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a results "
+                                  "directory: remove it or choose another --out",
+                                  (out / "traces").string()));
+  }
   const fs::path runs_tmp = out / "runs.jsonl.tmp";
   std::ofstream runs(runs_tmp, std::ios::binary | std::ios::trunc);
   std::map<std::pair<std::size_t, int>, Kept> kept;
   std::size_t duplicates = 0, conflicts = 0, missing_traces = 0;
   json sources = json::array();
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    std::ifstream in(dirs[i] / "runs.jsonl", std::ios::binary);
-    std::string line;
-    std::size_t lines = 0;
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      json j;
-      try {
-        j = json::parse(line);
-      } catch (const std::exception&) {
-        break;  // a torn last line, as a killed run leaves it
+    // The valid lines, in file order, byte for byte.
+    std::vector<std::size_t> valid = contents[i].run_lines;
+    std::sort(valid.begin(), valid.end());
+    std::vector<std::string> valid_lines;
+    {
+      const std::string& text = texts[i];
+      std::size_t start = 0, number = 0, k = 0;
+      while (start < text.size() && k < valid.size()) {
+        ++number;
+        const std::size_t nl = text.find('\n', start);
+        if (nl == std::string::npos) break;
+        if (number == valid[k]) {
+          valid_lines.push_back(text.substr(start, nl - start));
+          ++k;
+        }
+        start = nl + 1;
       }
+    }
+    std::size_t lines = 0;
+    for (const std::string& line : valid_lines) {
+      json j = json::parse(line);
       ++lines;
       const std::pair<std::size_t, int> key{j.at("cell").get<std::size_t>(), j.at("run").get<int>()};
       for (const auto& f : timing_fields()) j.erase(f);
@@ -124,6 +179,11 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, G
       const std::string trace = j.value("trace", std::string());
       if (!trace.empty()) {
         const fs::path from = dirs[i] / trace;
+        if (fs::is_symlink(out / trace, ec)) {
+          throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
+                                        "results directory",
+                                        (out / trace).string()));
+        }
         if (fs::exists(from)) {
           fs::create_directories((out / trace).parent_path());
           fs::copy_file(from, out / trace, fs::copy_options::overwrite_existing);
@@ -135,9 +195,9 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, G
     const json manifest = read_store_file(dirs[i], "manifest.json");
     sources.push_back({{"dir", fs::absolute(dirs[i]).lexically_normal().string()},
                        {"runs", lines},
-                       {"host", manifest.is_object() ? manifest.value("host", "") : ""},
-                       {"start_time", manifest.is_object() ? manifest.value("start_time", "") : ""},
-                       {"shard", manifest.is_object() ? manifest.value("shard", "") : ""}});
+                       {"host", text_field(manifest, "host")},
+                       {"start_time", text_field(manifest, "start_time")},
+                       {"shard", text_field(manifest, "shard")}});
   }
   runs.flush();
   if (!runs) throw Error(fmt::format("{}: write failed", runs_tmp.string()));
@@ -156,6 +216,11 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, G
   fs::rename(runs_tmp, out / "runs.jsonl");
   write_text(out / "matrix.json", matrix.dump(2) + "\n");
 
+  if (skipped > 0) {
+    std::cerr << fmt::format("merge: warning: skipped {} bad lines (--skip-bad); the merged store holds only valid "
+                             "records\n",
+                             skipped);
+  }
   if (missing_traces > 0) {
     std::cerr << fmt::format("merge: warning: {} recorded traces were missing from their stores\n", missing_traces);
   }
@@ -183,12 +248,14 @@ void add_merge_command(CLI::App& app, Globals& g) {
   struct Options {
     std::vector<std::string> inputs;
     std::string out;
+    bool skip_bad = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("merge", "merge results directories of one matrix (such as shards) into one");
   cmd->add_option("dirs", o->inputs, "results directories to merge")->required();
   cmd->add_option("-o,--out", o->out, "the merged results directory (must not hold results)")->required();
-  cmd->callback([&g, o] { merge_stores(o->inputs, o->out, g); });
+  cmd->add_flag("--skip-bad", o->skip_bad, "merge stores with bad lines in runs.jsonl, leaving those lines out");
+  cmd->callback([&g, o] { merge_stores(o->inputs, o->out, o->skip_bad, g); });
 }
 
 }  // namespace noisebench::cli

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/matrix.hpp>
 #include <noisebench/results.hpp>
 #include <noisebench/rng.hpp>
 
@@ -26,6 +27,7 @@ void add_replay_command(CLI::App& app, Globals& g) {
     std::vector<double> x;
     std::uint64_t seed = 0;
     std::string out;
+    bool skip_bad = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("replay", "re-play one evaluation of a run's recommendation and record it");
@@ -35,18 +37,24 @@ void add_replay_command(CLI::App& app, Globals& g) {
   cmd->add_option("--x", o->x, "replay this point instead of the run's recommendation")->delimiter(',');
   cmd->add_option("--seed", o->seed, "seed of the replayed evaluation (default 0)");
   cmd->add_option("-o,--out", o->out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)");
+  cmd->add_flag("--skip-bad", o->skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&g, o] {
     const fs::path dir(o->results);
-    std::ifstream in(dir / "cells.json");
-    if (!in) throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
-    const auto cells = nlohmann::json::parse(in).at("cells");
+    if (!fs::is_regular_file(dir / "cells.json")) {
+      throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
+    }
+    const auto doc = read_json_file(dir / "cells.json");
+    if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
+      throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", (dir / "cells.json").string()));
+    }
+    const auto& cells = doc.at("cells");
     if (o->cell >= cells.size()) {
       throw ConfigError(fmt::format("replay: --cell must be < {}, got {}", cells.size(), o->cell));
     }
     const auto& problem = cells.at(o->cell).at("problem");
     std::vector<double> x = o->x;
     if (x.empty()) {
-      for (const auto& r : ResultsStore::read_runs(dir)) {
+      for (const auto& r : ResultsStore::read_runs(dir, {o->skip_bad, nullptr})) {
         if (r.cell == o->cell && r.run == o->run) x = r.recommendation;
       }
       if (x.empty()) {

@@ -1,6 +1,7 @@
 // noisebench report: tables, figures and timing of a results directory as a
 // self-contained HTML page plus Markdown, LaTeX and CSV (reports/report.hpp).
 #include "commands.hpp"
+#include "run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/reports/report.hpp>
@@ -61,6 +62,7 @@ void add_report_command(CLI::App& app, Globals& g) {
     int per_decade = -1;  // -1: not given
     std::string target_range, targets, budgets;
     bool no_anytime = false;
+    bool skip_bad = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
@@ -77,6 +79,7 @@ void add_report_command(CLI::App& app, Globals& g) {
   cmd->add_option("--targets", o->targets, "absolute target values V1,V2,... (replace the delta-f grid on every problem)");
   cmd->add_option("--budgets", o->budgets, "evaluation budgets B1,B2,... of the fixed-budget view (default: powers of ten)");
   cmd->add_flag("--no-anytime", o->no_anytime, "leave out the ERT, runtime ECDF and fixed-budget views");
+  cmd->add_flag("--skip-bad", o->skip_bad, "report a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&g, o] {
     const fs::path results(o->results);
     if (!fs::is_directory(results)) {
@@ -85,6 +88,7 @@ void add_report_command(CLI::App& app, Globals& g) {
     reports::ReportOptions options;
     options.rows = reports::parse_row_axis(o->rows);
     options.alpha = o->alpha;
+    options.skip_bad = o->skip_bad;
     options.figures.render = !o->no_figures;
     options.figures.gnuplot = o->gnuplot;
     options.anytime_views = !o->no_anytime;
@@ -108,7 +112,9 @@ void add_report_command(CLI::App& app, Globals& g) {
       options.anytime.budgets = b;
     }
     const auto reg = g.registry();
-    write_report_for(results, o->out.empty() ? results / "report" : fs::path(o->out), reg.get(), g, options);
+    const fs::path out = o->out.empty() ? results / "report" : fs::path(o->out);
+    check_output_dir(out, "report");
+    write_report_for(results, out, reg.get(), g, options);
   });
 }
 

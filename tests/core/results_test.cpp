@@ -1,10 +1,15 @@
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>
 #include <noisebench/results.hpp>
+#include <noisebench/rng.hpp>
 
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+
+#include <functional>
+#include <numeric>
+#include <random>
 
 using namespace noisebench;
 using nlohmann::json;
@@ -19,8 +24,10 @@ Matrix small(int runs = 2) {
   return Matrix::from_json(d, "m.json", test::bundled());
 }
 
+/// A record of `cell` and `run` of `small()`'s matrix, with the seed that matrix gives it.
 RunRecord record(std::size_t cell, int run) {
   RunRecord r;
+  r.seed = run_seed(0, "sphere|none|random_search", static_cast<std::uint64_t>(run));
   r.cell = cell;
   r.run = run;
   r.problem = "sphere";
@@ -109,4 +116,332 @@ TEST(ResultsStore, ResumeRefusesAnotherMatrix) {
     EXPECT_NE(std::string(e.what()).find("--resume refused: the stored matrix differs from the one given"),
               std::string::npos);
   }
+}
+
+// ---- the one validating reader ----
+
+namespace {
+
+/// A store of `m` holding every run, written through the store itself.
+void fill(const std::filesystem::path& dir, const Matrix& m) {
+  ResultsStore store(dir, m, false, json::object());
+  for (const auto& c : m.cells) {
+    for (int r = 0; r < m.runs; ++r) {
+      RunRecord rec = record(c.index, r);
+      rec.seed = m.seed_of(c, r);
+      rec.value = 10.0 * static_cast<double>(c.index) + r;
+      store.append(rec);
+    }
+  }
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+std::string read_error(const std::filesystem::path& dir) {
+  try {
+    ResultsStore::read_runs(dir);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(StoreReader, ADamagedLineInTheMiddleIsReportedNotTruncatingTheStore) {
+  test::TempDir dir;
+  const Matrix m = small(20);
+  fill(dir.path(), m);
+  auto lines = lines_of(test::read_file(dir / "runs.jsonl"));
+  lines.insert(lines.begin() + 10, "junk{");
+  test::write_file(dir / "runs.jsonl", joined(lines));
+  const std::string e = read_error(dir.path());
+  EXPECT_EQ(e.substr(0, e.find(" (")), (dir / "runs.jsonl").string() + ":11: not valid JSON") << e;
+  EXPECT_NE(e.find("pass --skip-bad"), std::string::npos) << e;
+  std::vector<std::string> notes;
+  EXPECT_EQ(ResultsStore::read_runs(dir.path(), {true, &notes}).size(), 20u) << "every record after the bad line";
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("skipped 1 bad lines"), std::string::npos) << notes[0];
+
+  // Resume keeps every valid record and moves the bad line aside.
+  ResultsStore store(dir.path(), m, true, json::object());
+  EXPECT_EQ(store.size(), 20u);
+  ASSERT_EQ(store.notices().size(), 1u);
+  EXPECT_NE(store.notices()[0].find("moved 1 lines"), std::string::npos) << store.notices()[0];
+  EXPECT_EQ(lines_of(test::read_file(dir / "runs.jsonl")).size(), 20u);
+  const auto rejected = lines_of(test::read_file(dir / "runs.rejected.jsonl"));
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(json::parse(rejected[0]).at("line"), 11);
+  EXPECT_EQ(json::parse(rejected[0]).at("text"), "junk{");
+  EXPECT_EQ(ResultsStore::read_runs(dir.path()).size(), 20u);
+}
+
+TEST(StoreReader, AWronglyTypedRecordIsABadLine) {
+  test::TempDir dir;
+  fill(dir.path(), small(2));
+  auto lines = lines_of(test::read_file(dir / "runs.jsonl"));
+  json j = json::parse(lines[1]);
+  j["value"] = "abc";
+  lines[1] = j.dump();
+  test::write_file(dir / "runs.jsonl", joined(lines));
+  EXPECT_EQ(read_error(dir.path()).substr(0, read_error(dir.path()).find(';')),
+            (dir / "runs.jsonl").string() + ":2: value must be a number or null, got \"abc\"");
+  // Resume agrees with the readers: the line is moved aside and its run done again.
+  ResultsStore store(dir.path(), small(2), true, json::object());
+  EXPECT_TRUE(store.has(0, 0));
+  EXPECT_FALSE(store.has(0, 1));
+}
+
+TEST(StoreReader, RecordsOutsideTheMatrixOrConflictingAreRefused) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  fill(dir.path(), m);
+  const auto good = lines_of(test::read_file(dir / "runs.jsonl"));
+  const auto with = [&](const std::function<void(json&)>& change) {
+    json j = json::parse(good[0]);
+    change(j);
+    return j.dump();
+  };
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {with([](json& j) { j["run"] = 500; }), "run must be < 2 (the matrix's runs per cell), got 500"},
+      {with([](json& j) { j["run"] = -1; }), "run must be an integer >= 0, got -1"},
+      {with([](json& j) { j["cell"] = 3; }), "cell must be < 1 (the matrix's cells), got 3"},
+      {with([](json& j) { j["problem"] = "other"; }), "problem must be \"sphere\" (cell 0's label), got \"other\""},
+      {with([](json& j) { j["seed"] = 12345; }), "seed must be "},
+      {with([](json& j) { j["trace"] = "../../etc/passwd"; }), "trace must be a path inside the store"},
+  };
+  for (const auto& [line, reason] : cases) {
+    test::write_file(dir / "runs.jsonl", joined({good[0], good[1], line}));
+    const std::string e = read_error(dir.path());
+    EXPECT_NE(e.find((dir / "runs.jsonl").string() + ":3: " + reason), std::string::npos) << e;
+  }
+  // A conflicting record of run 0 placed first: both lines named, neither averaged in.
+  const std::string conflict = with([](json& j) { j["value"] = 2487.0; });
+  test::write_file(dir / "runs.jsonl", joined({conflict, good[0], good[1]}));
+  const StoreContents c = ResultsStore::read_store(dir.path(), StoreLayout::read(dir.path()));
+  ASSERT_EQ(c.bad.size(), 2u);
+  EXPECT_EQ(c.bad[0].line, 1u);
+  EXPECT_EQ(c.bad[1].line, 2u);
+  EXPECT_EQ(c.bad[1].reason, "cell 0 run 0 is recorded twice with different values (lines 1 and 2)");
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].run, 1);
+  // An identical copy is no conflict.
+  test::write_file(dir / "runs.jsonl", joined({good[0], good[0], good[1]}));
+  EXPECT_EQ(ResultsStore::read_runs(dir.path()).size(), 2u);
+  EXPECT_LE(ResultsStore::read_runs(dir.path()).size(), m.run_count());
+}
+
+TEST(StoreReader, AnIncompleteLastLineIsNotReadWhileARunMayBeWritingIt) {
+  test::TempDir dir;
+  fill(dir.path(), small(2));
+  test::write_file(dir / "runs.jsonl", test::read_file(dir / "runs.jsonl") + R"({"cell": 0, "run": 1, "pro)");
+  std::vector<std::string> notes;
+  EXPECT_EQ(ResultsStore::read_runs(dir.path(), {false, &notes}).size(), 2u);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find(":3: incomplete last line"), std::string::npos) << notes[0];
+}
+
+TEST(ResultsStore, ASecondWriterIsRefusedWithTheHoldersPid) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  ResultsStore first(dir.path(), m, false, json::object());
+  try {
+    ResultsStore second(dir.path(), m, true, json::object());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir.path().string() + ": --resume refused: the store is being written by another noisebench (pid " +
+                  std::to_string(::getpid()) + "); wait for it to finish or choose another output directory");
+  }
+}
+
+TEST(ResultsStore, ResumeWithoutMatrixJsonIsRefusedWithTheFix) {
+  test::TempDir dir;
+  fill(dir.path(), small(2));
+  std::filesystem::remove(dir / "matrix.json");
+  try {
+    ResultsStore store(dir.path(), small(2), true, json::object());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir.path().string() + ": --resume refused: the store holds runs but no matrix.json, so they cannot be "
+                                    "checked against the matrix given; copy the matrix the runs were made with to " +
+                  (dir / "matrix.json").string() + " and resume again, or choose another --out");
+  }
+}
+
+TEST(ResultsStore, SymbolicLinksInTheStoreAreNotFollowed) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  fill(dir / "store", m);
+  test::write_file(dir / "victim", "precious\n");
+  for (const char* name : {"runs.jsonl", "traces"}) {
+    const auto path = dir / "store" / name;
+    std::filesystem::remove_all(path);
+    std::filesystem::create_symlink(dir / "victim", path);
+    try {
+      ResultsStore store(dir / "store", m, true, json::object());
+      FAIL() << name;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), path.string() + ": is a symbolic link; noisebench does not write through links "
+                                                        "in a results or report directory: remove it or choose "
+                                                        "another output directory");
+    }
+    std::filesystem::remove(path);
+    if (std::string(name) == "traces") std::filesystem::create_directory(path);
+    else test::write_file(path, "");
+  }
+  EXPECT_EQ(test::read_file(dir / "victim"), "precious\n");
+}
+
+TEST(ResultsStore, AnOutputThatCannotBeAStoreIsAUserError) {
+  test::TempDir dir;
+  test::write_file(dir / "file", "x");
+  try {
+    ResultsStore store(dir / "file", small(2), false, json::object());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "file").string() + ": the output directory must be a directory, got a file");
+  }
+}
+
+// The property: whatever happens to runs.jsonl — runs appended in any order,
+// the writer killed at any byte (mid-line included), lines duplicated,
+// reordered, foreign or corrupted — resume keeps exactly the valid records,
+// accounts for every other line in runs.rejected.jsonl, and once the missing
+// runs are appended the store equals the uninterrupted one.
+TEST(StoreReader, PropertyResumeAlwaysEndsWithTheUninterruptedRecords) {
+  json d = json::parse(R"({"name": "p", "seed": 11, "runs": 6, "budget": {"evaluations": 10},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 2}}],
+    "noise": [{"plugin": "gaussian", "sweep": {"sigma": [0, 1]}}],
+    "optimizers": [{"plugin": "random_search"}]})");
+  const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+  std::vector<std::string> reference;  // the uninterrupted record of each run, in (cell, run) order
+  for (const auto& c : m.cells) {
+    for (int r = 0; r < m.runs; ++r) {
+      RunRecord rec = record(c.index, r);
+      rec.noise = c.noise.label;
+      rec.seed = m.seed_of(c, r);
+      rec.value = static_cast<double>(c.index) * 100 + r;
+      reference.push_back(rec.to_json().dump());
+    }
+  }
+  std::mt19937_64 rng(2024);
+  for (int trial = 0; trial < 100; ++trial) {
+    test::TempDir dir;
+    { ResultsStore s(dir.path(), m, false, json::object()); }
+    // Some runs in a random order, then damage.
+    std::vector<std::size_t> order(reference.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    order.resize(rng() % (order.size() + 1));
+    std::vector<std::string> lines;
+    for (auto i : order) lines.push_back(reference[i]);
+    std::size_t damaged = 0;  // lines that must be rejected (not counting identical copies)
+    const int edits = static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits && !lines.empty(); ++e) {
+      const std::size_t at = rng() % lines.size();
+      switch (rng() % 5) {
+        case 0:  // an identical duplicate somewhere
+          lines.insert(lines.begin() + static_cast<long>(rng() % (lines.size() + 1)), lines[at]);
+          break;
+        case 1:  // a foreign record
+          lines.insert(lines.begin() + static_cast<long>(at), R"({"cell": 0, "run": 600, "status": "ok", "value": 1})");
+          ++damaged;
+          break;
+        case 2:  // garbage
+          lines.insert(lines.begin() + static_cast<long>(at), "x{\"cell\": 0");
+          ++damaged;
+          break;
+        case 3:  // a blank line
+          lines.insert(lines.begin() + static_cast<long>(at), "");
+          ++damaged;
+          break;
+        default:  // reordered
+          std::swap(lines[at], lines[rng() % lines.size()]);
+          break;
+      }
+    }
+    std::string text = joined(lines);
+    if (!text.empty() && rng() % 2 == 0) text.resize(rng() % text.size());  // killed mid-write
+    test::write_file(dir / "runs.jsonl", text);
+    const std::size_t before = lines_of(text).size();
+
+    std::size_t kept = 0;
+    {
+      ResultsStore store(dir.path(), m, true, json::object());
+      kept = store.size();
+      EXPECT_LE(kept, m.run_count());
+      const auto rejected = lines_of(test::read_file(dir / "runs.rejected.jsonl"));
+      EXPECT_EQ(kept + rejected.size(), before) << "trial " << trial << ": every line kept or moved aside";
+      if (text.size() == joined(lines).size()) {
+        EXPECT_GE(rejected.size(), damaged) << "trial " << trial;
+      }
+      for (const auto& c : m.cells) {
+        for (int r = 0; r < m.runs; ++r) {
+          if (store.has(c.index, r)) continue;
+          RunRecord rec = RunRecord::from_json(json::parse(reference[c.index * 6 + static_cast<std::size_t>(r)]));
+          store.append(rec);
+        }
+      }
+    }
+    const auto runs = ResultsStore::read_runs(dir.path());
+    ASSERT_EQ(runs.size(), reference.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].to_json().dump(), reference[i]) << "trial " << trial;
+  }
+}
+
+TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  {
+    ResultsStore store(dir.path(), m, false, json::object());
+    for (int r = 0; r < 2; ++r) {
+      RunRecord rec = record(0, r);
+      rec.seed = m.seed_of(m.cells[0], r);
+      rec.trace = store.write_trace(0, r, "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
+                                          "0,10,5,,,\n1,20,3,,,\n");
+      store.append(rec);
+    }
+  }
+  const std::string header = "iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
+  const auto trace_error = [&] {
+    try {
+      ResultsStore::read_runs(dir.path(), {false, nullptr, true});
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(trace_error(), "");
+  const auto t1 = dir / "traces" / "c0000_r0001.csv";
+  test::write_file(t1, header + "0,10,5,,,\n1,2");  // torn
+  EXPECT_EQ(trace_error(), t1.string() + ": line 3: incomplete (no newline: the file was cut short) (the trace of "
+                                         "cell 0 run 1); pass --skip-bad to read the store without those traces");
+  test::write_file(t1, header + "0,10,5,,,\n@@garbage@@\n");
+  EXPECT_NE(trace_error().find(": line 3: a row must have 6 fields, got 1"), std::string::npos) << trace_error();
+  test::write_file(t1, header + "0,10,5,,,\nx,20,3,,,\n");
+  EXPECT_NE(trace_error().find(": line 3: field 1 must be a whole number >= 0, got \"x\""), std::string::npos)
+      << trace_error();
+  std::filesystem::remove_all(dir / "traces");
+  EXPECT_NE(trace_error().find("c0000_r0000.csv: missing (the trace of cell 0 run 0) (and 1 more damaged traces)"),
+            std::string::npos)
+      << trace_error();
+  std::vector<std::string> notes;
+  const auto runs = ResultsStore::read_runs(dir.path(), {true, &notes, true});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_TRUE(runs[0].trace.empty()) << "a damaged trace is left out, never read as zeros";
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("left out 2 missing or damaged traces"), std::string::npos) << notes[0];
 }

@@ -86,7 +86,9 @@ struct ResultsData {
 /// each problem once to learn its sense and dimension; without it, or when a
 /// plugin is missing, the problem is taken as minimised and a note says so.
 /// Throws ConfigError when `dir` holds no cells.json.
-ResultsData load_results(const std::filesystem::path& dir, const Registry* registry);
+/// `skip_bad`: read a store whose runs.jsonl has bad lines without them (a
+/// note says how many) instead of refusing it (ResultsStore::read_runs).
+ResultsData load_results(const std::filesystem::path& dir, const Registry* registry, bool skip_bad = false);
 
 /// Parses a trace CSV (header line first). Unknown columns are ignored.
 std::vector<TracePoint> parse_trace(const std::string& csv);

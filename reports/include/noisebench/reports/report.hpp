@@ -43,6 +43,7 @@ struct AnytimeOverrides {
 struct ReportOptions {
   RowAxis rows = RowAxis::automatic;  ///< what the table rows are
   double alpha = 0.05;                ///< significance level of the marker
+  bool skip_bad = false;              ///< read a store with bad lines without them (load_results)
   FigureOptions figures;
   AnytimeOverrides anytime;
   bool anytime_views = true;          ///< false: no ERT, ECDF or fixed-budget views
