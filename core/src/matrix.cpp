@@ -17,26 +17,106 @@ using nlohmann::json;
 
 namespace noisebench {
 
-json read_json_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open file: no such file or not readable", file.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
-    throw ConfigError(fmt::format("{}: malformed JSON: {}", file.string(), what));
+std::size_t json_depth_exceeded(std::string_view text, std::size_t max_depth) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
   }
+  return std::string::npos;
 }
 
 namespace {
 
+std::string line_column(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return fmt::format("line {}, column {}", line, column);
+}
+
+}  // namespace
+
+json parse_json_text(const std::string& text, const std::string& subject, std::size_t max_depth) {
+  if (const auto at = json_depth_exceeded(text, max_depth); at != std::string::npos) {
+    throw ConfigError(fmt::format("{}: JSON must nest at most {} levels deep, got more (at {})", subject, max_depth,
+                                  line_column(text, at)));
+  }
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    throw ConfigError(fmt::format("{}: malformed JSON: {}", subject, what));
+  } catch (const json::exception& e) {
+    // A number out of range ("1e400"): nlohmann names the literal but not where it is.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    std::string at;
+    if (const auto q1 = what.find('\''), q2 = what.rfind('\''); q1 != std::string::npos && q2 > q1) {
+      if (const auto pos = text.find(what.substr(q1 + 1, q2 - q1 - 1)); pos != std::string::npos) {
+        at = " (at " + line_column(text, pos) + ")";
+      }
+    }
+    throw ConfigError(fmt::format("{}: malformed JSON: {}: numbers must fit a double{}", subject, what, at));
+  }
+}
+
+json read_json_file(const fs::path& file) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) {
+    throw ConfigError(fmt::format("{}: must be a JSON file, got a directory", file.string()));
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open file: no such file or not readable", file.string()));
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxJsonFileBytes) {
+      throw ConfigError(fmt::format("{}: must be a JSON file of at most {} MiB, got more", file.string(),
+                                    kMaxJsonFileBytes >> 20));
+    }
+  }
+  return parse_json_text(text, file.string());
+}
+
+namespace {
+
+/// True when `v` nests deeper than `limit` (walks at most `limit` levels).
+bool deeper_than(const json& v, std::size_t limit) {
+  if (!v.is_structured()) return false;
+  if (limit == 0) return true;
+  for (const auto& e : v) {
+    if (deeper_than(e, limit - 1)) return true;
+  }
+  return false;
+}
+
 /// Checks one JSON object of the matrix against its allowed fields.
 class Ctx {
  public:
-  explicit Ctx(std::string file) : file_(std::move(file)) {}
+  Ctx(std::string file, const MatrixLimits& limits) : file_(std::move(file)), limits_(limits) {}
 
   [[noreturn]] void fail(const std::string& pointer, const std::string& field, const std::string& rule,
                          const json& value, const std::string& hint = "") const {
@@ -57,14 +137,23 @@ class Ctx {
     if (!v.is_object()) fail(pointer, field, "be an object", v);
   }
 
-  std::int64_t integer(const json& v, const std::string& pointer, const std::string& field, std::int64_t min) const {
+  /// An integer in [min, max]; whole floats (1e3) count. Nothing is clamped.
+  std::int64_t integer(const json& v, const std::string& pointer, const std::string& field, std::int64_t min,
+                       std::int64_t max = std::numeric_limits<std::int64_t>::max()) const {
+    const std::string low = fmt::format("be an integer >= {}", min);
+    const std::string high = max == std::numeric_limits<std::int64_t>::max() ? std::string("be an integer < 2^63")
+                                                                             : fmt::format("be an integer <= {}", max);
     if (!v.is_number_integer() && !(v.is_number_float() && v.get<double>() == std::floor(v.get<double>()))) {
-      fail(pointer, field, fmt::format("be an integer >= {}", min), v);
+      fail(pointer, field, low, v);
     }
-    const auto n = v.is_number_unsigned() ? static_cast<std::int64_t>(std::min<std::uint64_t>(
-                                                v.get<std::uint64_t>(), std::numeric_limits<std::int64_t>::max()))
-                                          : static_cast<std::int64_t>(v.get<double>());
-    if (n < min) fail(pointer, field, fmt::format("be an integer >= {}", min), v);
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(max)) fail(pointer, field, high, v);
+    if (v.is_number_float() && v.get<double>() > 9.2e18) fail(pointer, field, high, v);
+    if (v.is_number_float() && v.get<double>() < -9.2e18) fail(pointer, field, low, v);
+    const auto n = v.is_number_unsigned() ? static_cast<std::int64_t>(v.get<std::uint64_t>())
+                   : v.is_number_integer() ? v.get<std::int64_t>()
+                                           : static_cast<std::int64_t>(v.get<double>());
+    if (n < min) fail(pointer, field, low, v);
+    if (n > max) fail(pointer, field, high, v);
     return n;
   }
 
@@ -76,9 +165,25 @@ class Ctx {
   }
 
   const std::string& file() const noexcept { return file_; }
+  const MatrixLimits& limits() const noexcept { return limits_; }
+
+  /// A label: at most kMaxLabelLength characters, no control characters, no '|'.
+  void label(const std::string& label, const std::string& pointer) const {
+    if (label.size() > kMaxLabelLength) {
+      fail(pointer, "label", fmt::format("have at most {} characters", kMaxLabelLength), label,
+           fmt::format(" ({} characters)", label.size()));
+    }
+    if (label.find('|') != std::string::npos) {
+      fail(pointer, "label", "not contain '|' (it separates the labels in a cell's key, which seeds its runs)", label);
+    }
+    for (const char c : label) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) fail(pointer, "label", "not contain control characters", label);
+    }
+  }
 
  private:
   std::string file_;
+  MatrixLimits limits_;
 };
 
 std::string value_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
@@ -99,8 +204,12 @@ std::string expansion_label(const std::string& base, const json& swept) {
 /// (step default 1, > 0; from <= to) expanded to a, a + s, ... <= b (integers
 /// stay integers).
 std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string& at, const std::string& field) {
+  constexpr std::size_t kMaxValues = 100000;
   if (v.is_array()) {
     if (v.empty()) ctx.fail(at, field, "be a non-empty array of values or a range {\"from\": a, \"to\": b}", v);
+    if (v.size() > kMaxValues) {
+      ctx.fail(at, field, fmt::format("list at most {} values", kMaxValues), v, fmt::format(" ({} values)", v.size()));
+    }
     return {v.begin(), v.end()};
   }
   if (!v.is_object()) ctx.fail(at, field, "be a non-empty array of values or a range {\"from\": a, \"to\": b}", v);
@@ -117,9 +226,8 @@ std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string&
   const double from = v.at("from").get<double>(), to = v.at("to").get<double>(), by = step.get<double>();
   if (!(by > 0.0)) ctx.fail(at + "/step", field + ".step", "be > 0", step);
   if (!(from <= to)) ctx.fail(at + "/to", field + ".to", fmt::format("be >= from ({})", show_value(v.at("from"))), v.at("to"));
-  constexpr double kMaxValues = 100000;
   const double count = std::floor((to - from) / by + 1e-9) + 1;
-  if (count > kMaxValues) {
+  if (!(count <= static_cast<double>(kMaxValues))) {
     ctx.fail(at, field, fmt::format("expand to at most {} values", kMaxValues), v);
   }
   std::vector<json> out;
@@ -238,6 +346,17 @@ std::vector<ComponentSpec> parse_entry(const Ctx& ctx, const json& e, const std:
     }
   }
 
+  {
+    // The expansion's size before anything is expanded.
+    double product = 1;
+    for (const auto& a : axes) product *= static_cast<double>(a.second.size());
+    if (product > static_cast<double>(ctx.limits().max_cells)) {
+      ctx.fail(pointer + "/sweep", "sweep", fmt::format("expand to at most {} combinations (--max-cells)",
+                                                       ctx.limits().max_cells),
+               e.at("sweep"), fmt::format(" ({:.0f} combinations)", product));
+    }
+  }
+  if (!is_label_template(label)) ctx.label(label, pointer + "/label");
   std::vector<ComponentSpec> out;
   std::vector<std::size_t> index(axes.size(), 0);
   for (;;) {
@@ -258,6 +377,7 @@ std::vector<ComponentSpec> parse_entry(const Ctx& ctx, const json& e, const std:
     }
     spec.label = is_label_template(label) ? fill_label(ctx, label, spec.params, pointer + "/label")
                                           : expansion_label(label, spec.swept);
+    ctx.label(spec.label, pointer + "/label");
     out.push_back(std::move(spec));
     // Advance the odometer (the last axis fastest).
     std::size_t a = axes.size();
@@ -284,6 +404,12 @@ std::vector<NoiseSpec> parse_noise(const Ctx& ctx, const json& e, const std::str
   } else {
     layers.push_back(parse_entry(ctx, e, pointer, ComponentKind::noise, registry, false));
   }
+  double product = 1;
+  for (const auto& l : layers) product *= static_cast<double>(l.size());
+  if (product > static_cast<double>(ctx.limits().max_cells)) {
+    ctx.fail(pointer, "noise stack", fmt::format("expand to at most {} stacks (--max-cells)", ctx.limits().max_cells),
+             e, fmt::format(" ({:.0f} stacks)", product));
+  }
   std::vector<NoiseSpec> out;
   std::vector<std::size_t> index(layers.size(), 0);
   for (;;) {
@@ -293,6 +419,7 @@ std::vector<NoiseSpec> parse_noise(const Ctx& ctx, const json& e, const std::str
       spec.layers.push_back(layers[l][index[l]]);
       spec.label += (l ? "+" : "") + layers[l][index[l]].label;
     }
+    ctx.label(spec.label, pointer);
     out.push_back(std::move(spec));
     std::size_t l = layers.size();
     bool done = true;
@@ -322,12 +449,15 @@ void unique_labels(const Ctx& ctx, const std::vector<T>& specs, const std::strin
 
 }  // namespace
 
-Matrix Matrix::load(const fs::path& file, const Registry& registry) {
-  return from_json(read_json_file(file), file.string(), registry);
+Matrix Matrix::load(const fs::path& file, const Registry& registry, const MatrixLimits& limits) {
+  return from_json(read_json_file(file), file.string(), registry, limits);
 }
 
-Matrix Matrix::from_json(const json& doc, const std::string& file, const Registry& registry) {
-  const Ctx ctx(file);
+Matrix Matrix::from_json(const json& doc, const std::string& file, const Registry& registry, const MatrixLimits& limits) {
+  const Ctx ctx(file, limits);
+  if (deeper_than(doc, kMaxJsonDepth)) {
+    throw ConfigError(fmt::format("{}: JSON must nest at most {} levels deep, got more", file, kMaxJsonDepth));
+  }
   ctx.object(doc, "", "the matrix");
   ctx.only(doc, "", {"$schema", "name", "description", "seed", "runs", "budget", "problems", "noise", "optimizers",
                      "assessment", "report"});
@@ -335,10 +465,24 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
   m.source = doc;
   if (!doc.contains("name")) ctx.fail("/name", "name", "be given", nullptr);
   m.name = ctx.string(doc.at("name"), "/name", "name", true);
+  {
+    // The default output directory is results/<name>: the name must be one path component.
+    bool safe = m.name.size() <= kMaxLabelLength && m.name != "." && m.name != "..";
+    for (const char c : m.name) {
+      safe = safe && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
+    }
+    if (!safe) {
+      ctx.fail("/name", "name",
+               fmt::format("be a file name of at most {} characters (no '/', '\\' or control characters, not . or "
+                           "..): it names the default output directory results/<name>",
+                           kMaxLabelLength),
+               doc.at("name"));
+    }
+  }
   if (doc.contains("description")) m.description = ctx.string(doc.at("description"), "/description", "description", false);
   if (doc.contains("seed")) m.seed = static_cast<std::uint64_t>(ctx.integer(doc.at("seed"), "/seed", "seed", 0));
   if (!doc.contains("runs")) ctx.fail("/runs", "runs", "be given (runs per cell)", nullptr);
-  m.runs = static_cast<int>(std::min<std::int64_t>(ctx.integer(doc.at("runs"), "/runs", "runs", 1), 1'000'000));
+  m.runs = static_cast<int>(ctx.integer(doc.at("runs"), "/runs", "runs", 1, 1'000'000));
   std::optional<std::int64_t> budget;
   if (doc.contains("budget")) budget = parse_budget(ctx, doc.at("budget"), "/budget");
 
@@ -381,12 +525,12 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
     ctx.object(a, "/assessment", "assessment");
     ctx.only(a, "/assessment", {"mode", "selection_samples", "final_samples"});
     if (a.contains("selection_samples")) {
-      m.assessment.selection_samples = static_cast<int>(std::min<std::int64_t>(
-          ctx.integer(a.at("selection_samples"), "/assessment/selection_samples", "selection_samples", 1), 100000));
+      m.assessment.selection_samples = static_cast<int>(
+          ctx.integer(a.at("selection_samples"), "/assessment/selection_samples", "selection_samples", 1, 100000));
     }
     if (a.contains("final_samples")) {
-      m.assessment.final_samples = static_cast<int>(std::min<std::int64_t>(
-          ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1), 100000));
+      m.assessment.final_samples = static_cast<int>(
+          ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1, 100000));
     }
     if (a.contains("mode")) {
       const std::string mode = ctx.string(a.at("mode"), "/assessment/mode", "mode", true);
@@ -414,6 +558,20 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
       ctx.object(r.at("targets"), "/report/targets", "targets");
       ctx.only(r.at("targets"), "/report/targets", {"per_decade", "from", "to", "values"});
     }
+  }
+
+  // The size of the expansion before any cell is made.
+  const double cell_count = static_cast<double>(problems.size()) * static_cast<double>(noises.size()) *
+                            static_cast<double>(optimizers.size());
+  if (cell_count > static_cast<double>(limits.max_cells)) {
+    throw ConfigError(fmt::format("{}: the matrix must expand to at most {} cells (--max-cells), got {:.0f} ({} "
+                                  "problems x {} noise stacks x {} optimizers)",
+                                  file, limits.max_cells, cell_count, problems.size(), noises.size(), optimizers.size()));
+  }
+  if (cell_count * m.runs > static_cast<double>(limits.max_runs)) {
+    throw ConfigError(fmt::format("{}: the matrix must expand to at most {} runs (--max-runs), got {:.0f} ({:.0f} "
+                                  "cells x {} runs){}",
+                                  file, limits.max_runs, cell_count * m.runs, cell_count, m.runs, where("/runs", "")));
   }
 
   // Instantiate every component once: its own checks run before any evaluation.

@@ -183,8 +183,40 @@ Schema Schema::from_json(const json& j) {
   return s;
 }
 
+namespace {
+
+// Renders at most about `limit` characters of `v`, never descending more than
+// a few levels: a message never serialises a huge or deeply nested value whole.
+void render(const json& v, int depth, std::string& out, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (!v.is_structured()) {
+    std::string s = v.is_string() && v.get_ref<const std::string&>().size() > limit
+                        ? json(v.get_ref<const std::string&>().substr(0, limit)).dump(-1, ' ', false, json::error_handler_t::replace)
+                        : v.dump(-1, ' ', false, json::error_handler_t::replace);
+    out += s;
+    return;
+  }
+  const bool array = v.is_array();
+  out += array ? '[' : '{';
+  if (depth >= 4 && !v.empty()) {
+    out += "...";
+  } else {
+    bool first = true;
+    for (auto it = v.begin(); it != v.end() && out.size() <= limit; ++it) {
+      if (!first) out += ',';
+      first = false;
+      if (!array) out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ':';
+      render(it.value(), depth + 1, out, limit);
+    }
+  }
+  out += array ? ']' : '}';
+}
+
+}  // namespace
+
 std::string show_value(const json& v) {
-  std::string s = v.dump();
+  std::string s;
+  render(v, 0, s, 64);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/matrix.hpp>
 #include <noisebench/version.hpp>
 
 #include <fmt/format.h>
@@ -200,13 +201,14 @@ void add_check_plugin_command(CLI::App& app, Globals& g) {
     options.component = o->component;
     options.budget = o->budget;
     if (!o->params.empty()) {
+      const std::string shown = o->params.size() > 60 ? o->params.substr(0, 57) + "..." : o->params;
       try {
-        options.params = nlohmann::json::parse(o->params);
-      } catch (const nlohmann::json::exception&) {
-        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", o->params));
+        options.params = parse_json_text(o->params, "check-plugin: --params");
+      } catch (const ConfigError&) {
+        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
       }
       if (!options.params.is_object()) {
-        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", o->params));
+        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
       }
     }
     // Only the library under test: the real loader, so a broken library fails

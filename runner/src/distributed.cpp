@@ -255,13 +255,13 @@ void run_distributed(const RunOptions& o, Globals& g) {
   std::exception_ptr error;
   try {
     reg = g.registry();
-    m.emplace(Matrix::load(o.matrix, *reg));
+    m.emplace(Matrix::load(o.matrix, *reg, o.limits));
     const Shard shard = parse_shard(o.shard);
     if (root) {
       auto manifest = make_manifest(*reg, g);
       manifest["mpi_ranks"] = mpi.size;
       if (!o.shard.empty()) manifest["shard"] = o.shard;
-      store = std::make_unique<ResultsStore>(output_dir(o, *m), *m, o.resume, manifest);
+      store = open_store(o, *m, manifest);
       todo = plan_runs(*m, *store, shard);
     }
   } catch (...) {

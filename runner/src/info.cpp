@@ -1,6 +1,7 @@
 // list, describe and validate: commands that read plugins and matrices
 // without running anything.
 #include "commands.hpp"
+#include "run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>
@@ -107,10 +108,12 @@ void add_describe_command(CLI::App& app, Globals& g) {
 void add_validate_command(CLI::App& app, Globals& g) {
   auto* cmd = app.add_subcommand("validate", "check a matrix without running it");
   auto file = std::make_shared<std::string>();
+  auto limits = std::make_shared<MatrixLimits>();
   cmd->add_option("matrix", *file, "matrix file (JSON)")->required();
-  cmd->callback([&g, file] {
+  add_limit_options(*cmd, *limits);
+  cmd->callback([&g, file, limits] {
     const auto reg = g.registry();
-    const Matrix m = Matrix::load(*file, *reg);
+    const Matrix m = Matrix::load(*file, *reg, *limits);
     std::cout << fmt::format("{}: ok: '{}', {} cells x {} runs = {} runs\n", *file, m.name, m.cells.size(), m.runs,
                              m.run_count());
     for (const auto& c : m.cells) {

@@ -6,8 +6,10 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 namespace noisebench::cli {
 
@@ -67,6 +69,20 @@ int main(int argc, char** argv) {
   } catch (const noisebench::PluginLoadError& e) {
     std::fprintf(stderr, "noisebench: error: %s\n", e.what());
     return kExitUsage;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be used (permissions, a read-only
+    // disk, a name too long, a file where a directory should be) is a user
+    // error; anything else stays internal.
+    const int err = e.code().value();
+    if (e.code().category() == std::system_category() || e.code().category() == std::generic_category()) {
+      if (err == EACCES || err == EPERM || err == EROFS || err == ENOSPC || err == EDQUOT || err == ENAMETOOLONG ||
+          err == ENOTDIR || err == EISDIR || err == EEXIST || err == ELOOP || err == ENOENT) {
+        std::fprintf(stderr, "noisebench: error: %s\n", e.what());
+        return kExitUsage;
+      }
+    }
+    std::fprintf(stderr, "noisebench: internal error: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "noisebench: internal error: %s\n", e.what());
     return 3;

@@ -53,11 +53,12 @@ std::string hostname() {
 /// collects them and writes the store, so the store has a single writer.
 void run_single(const RunOptions& o, Globals& g) {
   const auto reg = g.registry();
-  const Matrix m = Matrix::load(o.matrix, *reg);
+  const Matrix m = Matrix::load(o.matrix, *reg, o.limits);
   const Shard shard = parse_shard(o.shard);
   json manifest = make_manifest(*reg, g);
   if (!o.shard.empty()) manifest["shard"] = o.shard;
-  ResultsStore store(output_dir(o, m), m, o.resume, manifest);
+  const auto opened = open_store(o, m, manifest);
+  ResultsStore& store = *opened;
 
   const std::vector<Task> todo = plan_runs(m, store, shard);
   int jobs = o.jobs > 0 ? o.jobs : default_jobs(1);
@@ -157,6 +158,7 @@ void add_run_command(CLI::App& app, Globals& g) {
                                        "combine the stores with `noisebench merge`");
   cmd->add_flag("--isolate", o->isolate, "run each run in its own process: a plugin that crashes fails only its run");
   cmd->add_flag("--report", o->report, "write the report into OUT/report when the runs are done");
+  add_limit_options(*cmd, o->limits);
   cmd->callback([&g, o] {
 #if NOISEBENCH_HAVE_MPI
     if (launched_by_mpi()) {

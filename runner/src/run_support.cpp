@@ -5,8 +5,16 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -49,6 +57,66 @@ std::vector<Task> plan_runs(const Matrix& matrix, const ResultsStore& store, con
   return todo;
 }
 
+void add_limit_options(CLI::App& cmd, MatrixLimits& limits) {
+  cmd.add_option("--max-cells", limits.max_cells,
+                 fmt::format("largest number of cells the matrix may expand to (default {})", MatrixLimits{}.max_cells))
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--max-runs", limits.max_runs,
+                 fmt::format("largest number of runs (cells x runs) the matrix may expand to (default {})",
+                             MatrixLimits{}.max_runs))
+      ->check(CLI::PositiveNumber);
+}
+
+std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix, const nlohmann::json& manifest) {
+  auto store = std::make_unique<ResultsStore>(output_dir(options, matrix), matrix, options.resume, manifest);
+  for (const auto& n : store->notices()) std::cerr << "noisebench: " << n << "\n";
+  return store;
+}
+
+void check_output_dir(const fs::path& dir, const std::string& command) {
+  // A link given as the output itself is the user's choice; links inside it are refused.
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw ConfigError(fmt::format("{}: --out must be a directory, got a file: {}", command, dir.string()));
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw ConfigError(fmt::format("{}: cannot create the output directory {}: {}", command, dir.string(), ec.message()));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw ConfigError(fmt::format("{}: the output directory {} must be writable: {}", command, dir.string(),
+                                  std::strerror(errno)));
+  }
+  std::size_t seen = 0;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (++seen > 100000) break;
+    if (it->is_symlink(ec)) {
+      throw ConfigError(fmt::format("{}: {} is a symbolic link; noisebench does not write through links in an "
+                                    "output directory: remove it or choose another --out",
+                                    command, it->path().string()));
+    }
+  }
+}
+
+void test_hold(std::size_t recorded) {
+  static const std::pair<std::size_t, std::string> hold = [] {
+    const char* env = std::getenv("NOISEBENCH_TEST_HOLD");
+    if (env == nullptr) return std::pair<std::size_t, std::string>{0, ""};
+    const std::string s(env);
+    const auto colon = s.find(':');
+    std::size_t n = 0;
+    if (colon == std::string::npos || std::from_chars(s.data(), s.data() + colon, n).ec != std::errc()) {
+      return std::pair<std::size_t, std::string>{0, ""};
+    }
+    return std::pair<std::size_t, std::string>{n, s.substr(colon + 1)};
+  }();
+  if (hold.second.empty() || recorded != hold.first) return;
+  {
+    std::ofstream(hold.second) << ::getpid() << "\n";
+  }
+  std::error_code ec;
+  while (fs::exists(hold.second, ec)) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
 fs::path output_dir(const RunOptions& options, const Matrix& matrix) {
   return options.out.empty() ? fs::path("results") / matrix.name : fs::path(options.out);
 }
@@ -66,6 +134,8 @@ void record_output(ResultsStore& store, RunOutput& output, Progress& progress) {
   }
   store.append(output.record);
   progress.done(output.record.status == "ok", output.record.evaluations);
+  static std::size_t recorded = 0;  // the one driving thread records
+  test_hold(++recorded);
 }
 
 }  // namespace noisebench::cli

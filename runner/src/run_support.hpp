@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,7 +29,24 @@ struct RunOptions {
   bool isolate = false;
   bool report = false;
   int jobs = 0;  ///< 0: every core (divided among the MPI ranks of a node)
+  MatrixLimits limits;  ///< --max-cells, --max-runs
 };
+
+/// Adds --max-cells and --max-runs to a command that reads a matrix.
+void add_limit_options(CLI::App& cmd, MatrixLimits& limits);
+
+/// Opens the store of a run and prints what reopening it did (bad lines moved aside).
+std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix, const nlohmann::json& manifest);
+
+/// Checks an output directory a command writes files into (report, export):
+/// a directory (created if missing), writable, and without symbolic links
+/// inside it. ConfigError naming `command` and the path otherwise.
+void check_output_dir(const std::filesystem::path& dir, const std::string& command);
+
+/// A test hook: with NOISEBENCH_TEST_HOLD=N:FILE in the environment, the run
+/// stops once N runs are recorded in this process, creates FILE and waits
+/// until FILE is removed. Lets tests interrupt a run at a known point.
+void test_hold(std::size_t recorded);
 
 /// Slice K of N of the run list (1 <= K <= N); 1/1 is the whole list.
 struct Shard {

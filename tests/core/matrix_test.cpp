@@ -211,3 +211,125 @@ TEST(Matrix, FileErrors) {
     EXPECT_NE(msg.find("bad.json: malformed JSON: parse error at line 3, column 13"), std::string::npos) << msg;
   }
 }
+
+// ---- bounded inputs ----
+
+TEST(Matrix, ASweepProductTooLargeIsRefusedBeforeExpanding) {
+  // 1000 x 1000 values of one entry: refused from the list lengths alone.
+  json d = base();
+  json many = json::array();
+  for (int i = 1; i <= 1000; ++i) many.push_back(i);
+  d["problems"][0] = {{"plugin", "sphere"}, {"sweep", {{"dimension", many}, {"lower", many}}}};
+  EXPECT_EQ(error_of(d), "m.json: sweep must expand to at most 10000 combinations (--max-cells), got "
+                         "{\"dimension\":[1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,1... (1000000 combinations) "
+                         "(at /problems/0/sweep)");
+  // One list longer than any sweep may be.
+  json d2 = base();
+  d2["noise"][0]["sweep"]["sigma"] = json(std::vector<double>(200000, 0.5));
+  EXPECT_NE(error_of(d2).find("sweep.sigma must list at most 100000 values, got [0.5,0.5,"), std::string::npos)
+      << error_of(d2);
+  EXPECT_NE(error_of(d2).find("(200000 values) (at /noise/0/sweep/sigma)"), std::string::npos) << error_of(d2);
+}
+
+TEST(Matrix, CellAndRunCapsAreCheckedAndCanBeRaised) {
+  json d = base();
+  d["runs"] = 400000;  // 3 cells x 400000 runs
+  EXPECT_EQ(error_of(d), "m.json: the matrix must expand to at most 1000000 runs (--max-runs), got 1200000 (3 cells x "
+                         "400000 runs) (at /runs)");
+  MatrixLimits raised;
+  raised.max_runs = 2'000'000;
+  EXPECT_EQ(Matrix::from_json(d, "m.json", test::bundled(), raised).run_count(), 1'200'000u);
+  MatrixLimits few;
+  few.max_cells = 3;
+  json two = base();
+  two["noise"][0]["sweep"]["sigma"] = {0, 1};
+  two["problems"].push_back({{"plugin", "rastrigin"}, {"params", {{"dimension", 4}}}});
+  try {
+    Matrix::from_json(two, "m.json", test::bundled(), few);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.json: the matrix must expand to at most 3 cells (--max-cells), got 4 (2 "
+                                     "problems x 2 noise stacks x 1 optimizers)");
+  }
+}
+
+TEST(Matrix, DeepNestingIsRefusedWithoutRecursingThroughIt) {
+  test::TempDir dir;
+  const std::size_t depth = 100000;
+  test::write_file(dir / "deep.json", std::string(depth, '[') + std::string(depth, ']'));
+  try {
+    read_json_file(dir / "deep.json");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "deep.json").string() +
+                                         ": JSON must nest at most 64 levels deep, got more (at line 1, column 65)");
+  }
+  // Inside a parameter, built in memory: refused before any message shows it.
+  json d = base();
+  json v = json::array();
+  for (int i = 0; i < 200; ++i) v = json::array({v});
+  d["problems"][0]["params"]["deep"] = v;
+  EXPECT_EQ(error_of(d), "m.json: JSON must nest at most 64 levels deep, got more");
+  // Brackets inside strings do not count.
+  EXPECT_EQ(json_depth_exceeded("[\"" + std::string(100, '[') + "\"]"), std::string::npos);
+}
+
+TEST(Matrix, LabelsCannotMakeTwoCellsShareAKey) {
+  // Problem "p|x" with noise "n" and problem "p" with noise "x|n" would both be "p|x|n|RS".
+  json d = base();
+  d["problems"] = json::parse(R"([{"plugin": "sphere", "label": "p|x"}, {"plugin": "sphere", "label": "p"}])");
+  d["noise"] = json::parse(R"([{"plugin": "gaussian", "label": "n"}, {"plugin": "gaussian", "label": "x|n"}])");
+  EXPECT_EQ(error_of(d), "m.json: label must not contain '|' (it separates the labels in a cell's key, which seeds its "
+                         "runs), got \"p|x\" (at /problems/0/label)");
+  json d2 = base();
+  d2["optimizers"][0]["label"] = std::string(10000, 'L');
+  EXPECT_NE(error_of(d2).find("m.json: label must have at most 200 characters, got \"LLLL"), std::string::npos)
+      << error_of(d2);
+  EXPECT_NE(error_of(d2).find("(10000 characters) (at /optimizers/0/label)"), std::string::npos) << error_of(d2);
+}
+
+TEST(Matrix, TheNameMustBeOnePathComponent) {
+  for (const std::string& name : std::vector<std::string>{"../../somewhere/else", "/abs/path", "..", ".",
+                                                          std::string("a\0b", 3), "a\\b"}) {
+    json d = base();
+    d["name"] = name;
+    const std::string e = error_of(d);
+    EXPECT_NE(e.find("m.json: name must be a file name of at most 200 characters (no '/', '\\' or control characters, "
+                     "not . or ..): it names the default output directory results/<name>, got "),
+              std::string::npos)
+        << name << ": " << e;
+    EXPECT_NE(e.find("(at /name)"), std::string::npos) << e;
+  }
+}
+
+TEST(Matrix, NumbersOutOfRangeAreRefusedNotClamped) {
+  json d = base();
+  d["budget"]["evaluations"] = std::uint64_t{1} << 63;
+  EXPECT_EQ(error_of(d), "m.json: budget.evaluations must be an integer < 2^63, got 9223372036854775808 (at "
+                         "/budget/evaluations)");
+  json d2 = base();
+  d2["assessment"] = {{"final_samples", 1'000'000'000'000}};
+  EXPECT_EQ(error_of(d2), "m.json: final_samples must be an integer <= 100000, got 1000000000000 (at "
+                          "/assessment/final_samples)");
+  json d3 = base();
+  d3["runs"] = 1e30;
+  EXPECT_EQ(error_of(d3), "m.json: runs must be an integer <= 1000000, got 1e+30 (at /runs)");
+}
+
+TEST(Matrix, FilesThatAreNotJsonDocumentsGetAOneLineError) {
+  test::TempDir dir;
+  test::write_file(dir / "big.json", "{\"name\": \"x\",\n \"seed\": 1e400}");
+  const auto message = [](const std::filesystem::path& p) {
+    try {
+      read_json_file(p);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(dir / "big.json"), (dir / "big.json").string() +
+                                           ": malformed JSON: number overflow parsing '1e400': numbers must fit a "
+                                           "double (at line 2, column 10)");
+  EXPECT_EQ(message(dir.path()), dir.path().string() + ": must be a JSON file, got a directory");
+  EXPECT_EQ(message("/dev/zero"), "/dev/zero: must be a JSON file of at most 64 MiB, got more");
+}

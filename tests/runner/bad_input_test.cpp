@@ -138,3 +138,124 @@ TEST(BadInput, BrokenPluginDirectory) {
   EXPECT_NE(r.out.find("plugin ABI version 999 does not match"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
+
+// ---- damaged stores, output paths, limits ----
+
+namespace {
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+/// A finished store of good() in dir/out.
+void make_store(const test::TempDir& dir) {
+  test::write_file(dir / "m.json", good().dump());
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " -q").exit_code, 0);
+}
+
+}  // namespace
+
+TEST(BadInput, ReadersRefuseADamagedStoreUnlessToldToSkip) {
+  test::TempDir dir;
+  make_store(dir);
+  std::string text = test::read_file(dir / "out" / "runs.jsonl");
+  const auto second = text.find('\n', text.find('\n') + 1) + 1;
+  text.insert(second, "junk{\n");  // line 3 of 5
+  test::write_file(dir / "out" / "runs.jsonl", text);
+  const std::string file = (dir / "out" / "runs.jsonl").string();
+  for (const std::string cmd : {"report " + q(dir / "out") + " --no-figures -q",
+                                "export " + q(dir / "out") + " -q",
+                                "merge " + q(dir / "out") + " --out " + q(dir / "merged") + " -q"}) {
+    const auto r = test::noisebench(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find(file + ":3: not valid JSON"), std::string::npos) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find("--skip-bad"), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    const auto skipped = test::noisebench(cmd.substr(0, cmd.size() - 3) + " --skip-bad");
+    EXPECT_EQ(skipped.exit_code, 0) << cmd << ": " << skipped.out;
+    EXPECT_NE(skipped.out.find("skipped 1 bad lines"), std::string::npos) << cmd << ": " << skipped.out;
+  }
+  EXPECT_EQ(test::runs_without_timing(dir / "merged").size(), 4u);
+  // Resume repairs it: every valid record kept, the bad line moved aside, and it says so.
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " --resume -q");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("resume: moved 1 lines of " + file), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("runs.rejected.jsonl"), std::string::npos) << r.out;
+  EXPECT_EQ(test::runs_without_timing(dir / "out").size(), 4u);
+  EXPECT_EQ(test::noisebench("report " + q(dir / "out") + " --no-figures -q").exit_code, 0);
+}
+
+TEST(BadInput, OutputsThatCannotBeWrittenAreUserErrors) {
+  test::TempDir dir;
+  make_store(dir);
+  test::write_file(dir / "file", "x");
+  for (const std::string cmd : {"run " + q(dir / "m.json") + " --out " + q(dir / "file"),
+                                "report " + q(dir / "out") + " --no-figures --out " + q(dir / "file"),
+                                "export " + q(dir / "out") + " --out " + q(dir / "file"),
+                                "merge " + q(dir / "out") + " --out " + q(dir / "file")}) {
+    const auto r = test::noisebench(cmd + " -q");
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
+    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("got a file"), std::string::npos) << cmd << ": " << r.out;
+  }
+  if (::geteuid() != 0) {
+    // (root writes anywhere; the message is checked where permissions apply)
+    std::filesystem::create_directory(dir / "ro");
+    std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "ro" / "x") + " -q");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+  }
+}
+
+TEST(BadInput, SymbolicLinksInAReportDirectoryAreRefused) {
+  test::TempDir dir;
+  make_store(dir);
+  test::write_file(dir / "victim", "precious\n");
+  std::filesystem::create_directories(dir / "rep");
+  std::filesystem::create_symlink(dir / "victim", dir / "rep" / "index.html");
+  const auto r = test::noisebench("report " + q(dir / "out") + " --no-figures -q --out " + q(dir / "rep"));
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: report: " + (dir / "rep" / "index.html").string() +
+                       " is a symbolic link; noisebench does not write through links in an output directory: remove "
+                       "it or choose another --out\n");
+  EXPECT_EQ(test::read_file(dir / "victim"), "precious\n");
+}
+
+TEST(BadInput, AnEntrySymbolThatIsAFunctionIsNotAPlugin) {
+  for (const char* cmd : {"--plugin-dir '" NOISEBENCH_TEST_FIXTURE_DIR "/entry_function' list",
+                          "check-plugin '" NOISEBENCH_TEST_FIXTURE_DIR "/entry_function/libentry_function.so'"}) {
+    const auto r = test::noisebench(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find("not a noisebench plugin (its entry symbol 'noisebench_plugin_entry' is a function"),
+              std::string::npos)
+        << cmd << ": " << r.out;
+  }
+}
+
+TEST(BadInput, NumbersBeyondADoubleAndDeepNestingGiveALocation) {
+  expect_refused("{\"name\": \"x\",\n \"runs\": 1e400}",
+                 "FILE: malformed JSON: number overflow parsing '1e400': numbers must fit a double (at line 2, "
+                 "column 10)");
+  expect_refused(std::string(100000, '[') + std::string(100000, ']'),
+                 "FILE: JSON must nest at most 64 levels deep, got more (at line 1, column 65)");
+}
+
+TEST(BadInput, TheMatrixNameCannotLeadOutOfResults) {
+  json d = good();
+  d["name"] = "../../somewhere/else";
+  test::TempDir dir;
+  test::write_file(dir / "m.json", d.dump());
+  const auto r = test::run_shell("cd " + q(dir.path()) + " && '" NOISEBENCH_TEST_BINARY "' run m.json -q");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("name must be a file name"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path().parent_path().parent_path() / "somewhere"));
+}
+
+TEST(BadInput, TheCellCapIsAFlag) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", good().dump());
+  const auto r = test::noisebench("validate " + q(dir / "m.json") + " --max-cells 1");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: " + (dir / "m.json").string() +
+                       ": the matrix must expand to at most 1 cells (--max-cells), got 2 (1 problems x 2 noise stacks "
+                       "x 1 optimizers)\n");
+  EXPECT_EQ(test::noisebench("validate " + q(dir / "m.json") + " --max-cells 2").exit_code, 0);
+}

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace noisebench {
@@ -63,14 +64,25 @@ struct Cell {
   std::string key;           ///< "problem|noise|optimizer" labels: part of every run's seed
 };
 
+/// Longest label (and matrix name) accepted: labels name files of reports and exports.
+inline constexpr std::size_t kMaxLabelLength = 200;
+
+/// Caps on what a matrix may expand to, checked before anything is expanded
+/// (`noisebench run/validate --max-cells N --max-runs N` raise them).
+struct MatrixLimits {
+  std::size_t max_cells = 10'000;     ///< problems x noise stacks x optimizers, after sweeps
+  std::size_t max_runs = 1'000'000;   ///< cells x runs
+};
+
 /// A validated matrix.
 class Matrix {
  public:
   /// Reads, parses and validates a matrix file. Throws ConfigError.
-  static Matrix load(const std::filesystem::path& file, const Registry& registry);
+  static Matrix load(const std::filesystem::path& file, const Registry& registry, const MatrixLimits& limits = {});
 
   /// Validates a parsed document; `file` only names it in messages.
-  static Matrix from_json(const nlohmann::json& doc, const std::string& file, const Registry& registry);
+  static Matrix from_json(const nlohmann::json& doc, const std::string& file, const Registry& registry,
+                          const MatrixLimits& limits = {});
 
   std::string name;
   std::string description;
@@ -87,7 +99,25 @@ class Matrix {
   std::uint64_t seed_of(const Cell& cell, int run) const noexcept;
 };
 
-/// Reads and parses a JSON file; ConfigError with line and column when malformed.
+/// Deepest nesting of arrays and objects any JSON input may have (a matrix
+/// needs about 6; a deeper document would exhaust the stack of code that walks it).
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// Largest JSON file read (a matrix is a few kilobytes).
+inline constexpr std::size_t kMaxJsonFileBytes = std::size_t{64} << 20;
+
+/// The byte offset where `text` first nests deeper than `max_depth`, or
+/// std::string::npos. Brackets inside strings do not count.
+std::size_t json_depth_exceeded(std::string_view text, std::size_t max_depth = kMaxJsonDepth);
+
+/// Parses JSON text, refusing nesting deeper than `max_depth`. Throws
+/// ConfigError "<subject>: malformed JSON: <what> (at line L, column C)" or
+/// "<subject>: JSON must nest at most N levels deep, got more (at line L, column C)".
+nlohmann::json parse_json_text(const std::string& text, const std::string& subject,
+                               std::size_t max_depth = kMaxJsonDepth);
+
+/// Reads and parses a JSON file (a regular file or a pipe, at most
+/// kMaxJsonFileBytes); ConfigError with line and column when malformed.
 nlohmann::json read_json_file(const std::filesystem::path& file);
 
 }  // namespace noisebench
