@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 using namespace noisebench;
@@ -36,7 +37,6 @@ const char* kSlowMatrix = R"({
   "noise": [{"plugin": "gaussian", "sweep": {"sigma": [0, 1]}}],
   "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 20}}]
 })";
-constexpr std::size_t kSlowRuns = 40;
 
 // 6 runs of a quarter of a second or more each: long enough for a second
 // Ctrl-C to find runs in flight.
@@ -74,10 +74,15 @@ std::size_t line_count(const fs::path& dir) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
-/// Starts the runner in the background, its output to `log`.
-pid_t spawn_runner(const std::vector<std::string>& args, const fs::path& log) {
+/// Starts the runner in the background, its output to `log`. With `hold`
+/// given, the runner stops once `hold->first` runs are recorded, creates the
+/// file `hold->second` and waits until it is removed (NOISEBENCH_TEST_HOLD):
+/// the test then acts at a known point, however loaded the machine is.
+pid_t spawn_runner(const std::vector<std::string>& args, const fs::path& log,
+                   const std::optional<std::pair<int, fs::path>>& hold = std::nullopt) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (hold) ::setenv("NOISEBENCH_TEST_HOLD", (std::to_string(hold->first) + ":" + hold->second.string()).c_str(), 1);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
@@ -91,15 +96,25 @@ pid_t spawn_runner(const std::vector<std::string>& args, const fs::path& log) {
   return pid;
 }
 
-/// Waits until runs.jsonl has `lines` lines; false when the runner ended first
-/// or a minute passed.
-bool wait_for_lines(pid_t pid, const fs::path& dir, std::size_t lines) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+/// Waits until the runner holds (its hold file exists); false when it ended
+/// first or five minutes passed (a failure of the runner, not of timing).
+bool wait_for_hold(pid_t pid, const fs::path& file) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
   while (std::chrono::steady_clock::now() < deadline) {
-    if (line_count(dir) >= lines) return true;
+    if (fs::exists(file)) return true;
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+/// Waits until `log` contains `text` (the runner writes it from its signal handler).
+bool wait_for_log(const fs::path& log, const std::string& text) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (test::read_file(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return false;
 }
@@ -211,11 +226,11 @@ TEST(Scale, KillNineThenResumeLosesAndDuplicatesNothing) {
   test::write_file(dir / "slow.json", kSlowMatrix);
   const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "-q",
                                   "--jobs", "2"},
-                                 dir / "log");
-  ASSERT_TRUE(wait_for_lines(pid, dir / "part", 3)) << test::read_file(dir / "log");
+                                 dir / "log", std::pair{3, dir / "held"});
+  ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
-  ASSERT_LT(line_count(dir / "part"), kSlowRuns) << "the matrix finished before the kill";
+  ASSERT_EQ(line_count(dir / "part"), 3u) << "held after three runs, killed there";
 
   const auto r = test::noisebench("run " + q(dir / "slow.json") + " --out " + q(dir / "part") + " -q --resume");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -229,15 +244,18 @@ TEST(Scale, CtrlCFinishesRunsInFlightExits130AndResumes) {
   test::write_file(dir / "slow.json", kSlowMatrix);
   const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "--jobs",
                                   "2"},
-                                 dir / "log");
-  ASSERT_TRUE(wait_for_lines(pid, dir / "part", 3)) << test::read_file(dir / "log");
+                                 dir / "log", std::pair{3, dir / "held"});
+  ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGINT);
+  ASSERT_TRUE(wait_for_log(dir / "log", "finishing the runs in flight")) << test::read_file(dir / "log");
+  fs::remove(dir / "held");  // let it go on: it starts nothing new and finishes what is in flight
   EXPECT_EQ(wait_exit(pid), 130) << test::read_file(dir / "log");
   const std::string log = test::read_file(dir / "log");
   EXPECT_NE(log.find("finishing the runs in flight"), std::string::npos) << log;
   EXPECT_NE(log.find("continue with --resume"), std::string::npos) << log;
   expect_whole_lines(dir / "part");
-  ASSERT_LT(line_count(dir / "part"), kSlowRuns) << "the matrix finished before the interrupt";
+  ASSERT_GE(line_count(dir / "part"), 3u);
+  ASSERT_LE(line_count(dir / "part"), 3u + 2u) << "at most the two runs in flight are added";
 
   const auto r = test::noisebench("run " + q(dir / "slow.json") + " --out " + q(dir / "part") + " -q --resume");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -251,21 +269,16 @@ TEST(Scale, SecondCtrlCAbandonsRunsInFlight) {
   ASSERT_EQ(ref.exit_code, 0) << ref.out;
   const pid_t pid = spawn_runner({"run", (dir / "long.json").string(), "--out", (dir / "part").string(), "-q",
                                   "--jobs", "2", "--isolate"},
-                                 dir / "log");
-  ASSERT_TRUE(wait_for_lines(pid, dir / "part", 1)) << test::read_file(dir / "log");
-  // Past the instant a run is recorded and the next one not yet started.
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                                 dir / "log", std::pair{1, dir / "held"});
+  // Held after the first run is recorded: the others are in flight or waiting to be collected.
+  ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGINT);
   // Two signals sent before the first is delivered would merge into one.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (test::read_file(dir / "log").find("finishing the runs in flight") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  ASSERT_TRUE(wait_for_log(dir / "log", "finishing the runs in flight")) << test::read_file(dir / "log");
   ::kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 130) << test::read_file(dir / "log");
   EXPECT_NE(test::read_file(dir / "log").find("abandoned"), std::string::npos) << test::read_file(dir / "log");
-  ASSERT_LT(line_count(dir / "part"), 6u);
+  ASSERT_EQ(line_count(dir / "part"), 1u) << "the runs in flight are abandoned, not recorded";
 
   const auto r = test::noisebench("run " + q(dir / "long.json") + " --out " + q(dir / "part") + " -q --resume");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -393,4 +406,29 @@ TEST(Scale, PluginFaultsFailOnlyTheirRuns) {
       EXPECT_EQ(j.at("evaluations"), 50);
     }
   }
+}
+
+TEST(Scale, ASecondWriterIsRefusedWhileReadersStillWork) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", kMatrix);
+  const pid_t pid = spawn_runner({"run", (dir / "m.json").string(), "--out", (dir / "out").string(), "-q", "--jobs",
+                                  "2"},
+                                 dir / "log", std::pair{5, dir / "held"});
+  ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
+  const auto second = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " -q --resume");
+  EXPECT_EQ(second.exit_code, 2) << second.out;
+  EXPECT_EQ(second.out, "noisebench: error: " + (dir / "out").string() +
+                            ": --resume refused: the store is being written by another noisebench (pid " +
+                            std::to_string(pid) + "); wait for it to finish or choose another output directory\n");
+  const auto merge = test::noisebench("merge " + q(dir / "out") + " --out " + q(dir / "out") + " -q");
+  EXPECT_EQ(merge.exit_code, 2) << merge.out;
+  EXPECT_NE(merge.out.find("being written by another noisebench (pid " + std::to_string(pid) + ")"),
+            std::string::npos)
+      << merge.out;
+  // A reader reads the complete lines written so far.
+  const auto exported = test::noisebench("export " + q(dir / "out") + " --out " + q(dir / "csv") + " -q");
+  EXPECT_EQ(exported.exit_code, 0) << exported.out;
+  fs::remove(dir / "held");
+  EXPECT_EQ(wait_exit(pid), 0) << test::read_file(dir / "log");
+  EXPECT_EQ(line_count(dir / "out"), 24u) << "one writer: no duplicates";
 }
