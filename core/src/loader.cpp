@@ -8,8 +8,12 @@
 #include <boost/dll/shared_library.hpp>
 #include <fmt/format.h>
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -170,6 +174,41 @@ void Registry::load_library(const fs::path& file) {
     throw PluginLoadError(fmt::format("{}: not a noisebench plugin (no entry symbol '{}'; define one with "
                                       "NOISEBENCH_PLUGIN)",
                                       path.string(), NOISEBENCH_ENTRY_SYMBOL));
+  }
+  // NOISEBENCH_PLUGIN defines the entry symbol as a data object holding a
+  // pointer to a function in the same library. Anything else (a plain
+  // function of that name, a pointer elsewhere) is refused before it is
+  // called or dereferenced.
+  {
+    void* address = ::dlsym(lib.native(), NOISEBENCH_ENTRY_SYMBOL);
+    Dl_info where{};
+    void* entry_symbol = nullptr;
+    if (address == nullptr || ::dladdr1(address, &where, &entry_symbol, RTLD_DL_SYMENT) == 0 ||
+        entry_symbol == nullptr) {
+      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' cannot be inspected)",
+                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+    }
+    const auto* symbol = static_cast<const ElfW(Sym)*>(entry_symbol);
+    const unsigned type = ELF64_ST_TYPE(symbol->st_info);
+    if (type == STT_FUNC || type == STT_GNU_IFUNC) {
+      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is a function, not the "
+                                        "data alias NOISEBENCH_PLUGIN defines; define the plugin with "
+                                        "NOISEBENCH_PLUGIN)",
+                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+    }
+    if (type != STT_OBJECT || symbol->st_size < sizeof(void*)) {
+      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is not a pointer to the "
+                                        "entry function; define the plugin with NOISEBENCH_PLUGIN)",
+                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+    }
+    void* target = nullptr;
+    std::memcpy(&target, address, sizeof target);
+    Dl_info in{};
+    if (target == nullptr || ::dladdr(target, &in) == 0 || in.dli_fbase != where.dli_fbase) {
+      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' does not point into the "
+                                        "library; define the plugin with NOISEBENCH_PLUGIN)",
+                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+    }
   }
   auto entry = lib.get_alias<const noisebench_descriptor*()>(NOISEBENCH_ENTRY_SYMBOL);
   const noisebench_descriptor* d = entry();

@@ -97,6 +97,16 @@ TEST(Loader, MissingEntrySymbol) {
                                  "with NOISEBENCH_PLUGIN)");
 }
 
+TEST(Loader, AnEntrySymbolThatIsAFunctionIsNotAPlugin) {
+  // Read as the alias it should be, the function's first bytes would be
+  // called as a pointer: a crash. The loader checks the symbol's type first.
+  const auto lib = fixture("entry_function");
+  EXPECT_EQ(load_error(lib), fs::weakly_canonical(lib).string() +
+                                 ": not a noisebench plugin (its entry symbol 'noisebench_plugin_entry' is a function, "
+                                 "not the data alias NOISEBENCH_PLUGIN defines; define the plugin with "
+                                 "NOISEBENCH_PLUGIN)");
+}
+
 TEST(Loader, WrongAbiVersionIsRefusedBeforeAnythingElse) {
   const auto lib = fs::weakly_canonical(fixture("wrong_abi"));
   const std::string msg = load_error(lib);
