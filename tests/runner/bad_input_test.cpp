@@ -255,7 +255,7 @@ TEST(BadInput, TheCellCapIsAFlag) {
   const auto r = test::noisebench("validate " + q(dir / "m.json") + " --max-cells 1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_EQ(r.out, "noisebench: error: " + (dir / "m.json").string() +
-                       ": the matrix must expand to at most 1 cells (--max-cells), got 2 (1 problems x 2 noise stacks "
-                       "x 1 optimizers)\n");
+                       ": sweep must expand to at most 1 combinations (--max-cells), got {\"sigma\":[0,1]} (2 "
+                       "combinations) (at /noise/0/sweep)\n");
   EXPECT_EQ(test::noisebench("validate " + q(dir / "m.json") + " --max-cells 2").exit_code, 0);
 }
