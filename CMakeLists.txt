@@ -26,6 +26,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 set(NOISEBENCH_PLUGIN_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${NOISEBENCH_PLUGIN_SUBDIR}")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
