@@ -1,6 +1,7 @@
 // noisebench report: tables, figures and timing of a results directory as a
 // self-contained HTML page plus Markdown, LaTeX and CSV (reports/report.hpp).
 #include "commands.hpp"
+#include "run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/reports/report.hpp>
@@ -62,6 +63,7 @@ void add_report_command(CLI::App& app, Globals& g) {
     std::string target_range, targets, budgets;
     bool no_anytime = false;
     int jobs = -1;  // -1: not given (every core)
+    bool skip_bad = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
@@ -80,6 +82,7 @@ void add_report_command(CLI::App& app, Globals& g) {
   cmd->add_flag("--no-anytime", o->no_anytime, "leave out the ERT, runtime ECDF and fixed-budget views");
   cmd->add_option("-j,--jobs", o->jobs, "gnuplot processes and trace-reading threads (default: all cores); "
                                         "the files are the same whatever the number");
+  cmd->add_flag("--skip-bad", o->skip_bad, "report a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&g, o] {
     const fs::path results(o->results);
     if (!fs::is_directory(results)) {
@@ -88,6 +91,7 @@ void add_report_command(CLI::App& app, Globals& g) {
     reports::ReportOptions options;
     options.rows = reports::parse_row_axis(o->rows);
     options.alpha = o->alpha;
+    options.skip_bad = o->skip_bad;
     options.figures.render = !o->no_figures;
     options.figures.gnuplot = o->gnuplot;
     options.anytime_views = !o->no_anytime;
@@ -116,7 +120,9 @@ void add_report_command(CLI::App& app, Globals& g) {
       options.anytime.budgets = b;
     }
     const auto reg = g.registry();
-    write_report_for(results, o->out.empty() ? results / "report" : fs::path(o->out), reg.get(), g, options);
+    const fs::path out = o->out.empty() ? results / "report" : fs::path(o->out);
+    check_output_dir(out, "report");
+    write_report_for(results, out, reg.get(), g, options);
   });
 }
 
