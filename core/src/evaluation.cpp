@@ -36,6 +36,7 @@ BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, 
 
 EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) noexcept {
   out.setConstant(std::numeric_limits<double>::quiet_NaN());
+  has_graph_ = false;
   if (failed_) return {0, EvalStatus::failed};
   if (x.rows() != info_.dimension || out.size() != x.cols()) {
     failed_ = true;
@@ -49,11 +50,13 @@ EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) no
     auto xs = x.leftCols(n);
     auto fs = out.head(n);
     problem_.evaluate(xs, fs, problem_rng_);
+    has_graph_ = problem_.neighbourhood(graph_);
     check_finite(fs, "problem");
     if (!noise_.empty()) noise_.apply(xs, fs, noise_rng_);
   } catch (const std::exception& e) {
     failed_ = true;
     failure_ = e.what();
+    has_graph_ = false;
     out.setConstant(std::numeric_limits<double>::quiet_NaN());
     return {0, EvalStatus::failed};
   }

@@ -62,6 +62,11 @@ class HostProblem final : public Problem {
   void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override {
     if (auto st = port_->record(x, rng, path); !st.ok) port_failed(info_, "record", st);
   }
+  bool neighbourhood(NeighbourhoodGraph& out) const override {
+    bool published = false;
+    if (auto st = port_->neighbourhood(out, published); !st.ok) port_failed(info_, "neighbourhood", st);
+    return published;
+  }
 
  private:
   ComponentInfo info_;

@@ -15,8 +15,9 @@
 
 namespace {
 
-const char* const kAbiHeaders[] = {"aggregation.hpp", "noise.hpp", "objective.hpp", "optimizer.hpp", "params.hpp",
-                                   "plugin.hpp",      "ports.hpp", "problem.hpp",   "rng.hpp",       "types.hpp"};
+const char* const kAbiHeaders[] = {"aggregation.hpp", "neighbourhood.hpp", "noise.hpp", "objective.hpp",
+                                   "optimizer.hpp",   "params.hpp",        "plugin.hpp", "ports.hpp",
+                                   "problem.hpp",     "rng.hpp",           "types.hpp"};
 
 /// The header without comments and white space.
 std::string normalise(const std::string& text) {

@@ -22,6 +22,7 @@ class RecordingObjective final : public Objective {
     batches.push_back(out.head(r.evaluated));
     return r;
   }
+  const NeighbourhoodGraph* neighbourhood() const noexcept override { return inner_.neighbourhood(); }
 
   struct Call {
     Eigen::Index asked, evaluated;  ///< columns passed, columns evaluated

@@ -51,6 +51,8 @@ class BudgetedObjective final : public Objective {
   std::int64_t used() const noexcept override { return used_; }
   bool stopped() const noexcept override { return failed_ || used_ >= budget_; }
   EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept override;
+  /// The graph the problem published with the latest batch, or null.
+  const NeighbourhoodGraph* neighbourhood() const noexcept override { return has_graph_ ? &graph_ : nullptr; }
 
   /// True when an evaluation failed; `failure()` says why.
   bool failed() const noexcept { return failed_; }
@@ -69,6 +71,8 @@ class BudgetedObjective final : public Objective {
   Rng& noise_rng_;
   bool failed_ = false;
   std::string failure_;
+  NeighbourhoodGraph graph_;
+  bool has_graph_ = false;
 };
 
 /// Throws EvaluationError naming `who` when any value is NaN or infinite.

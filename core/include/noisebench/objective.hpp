@@ -13,6 +13,7 @@
 ///   if (r.status != noisebench::EvalStatus::ok) { /* use r.evaluated columns, then stop */ }
 #pragma once
 
+#include <noisebench/neighbourhood.hpp>
 #include <noisebench/problem.hpp>
 #include <noisebench/types.hpp>
 
@@ -55,6 +56,13 @@ class Objective {
   /// Evaluates at most `remaining()` columns; the entries not evaluated are
   /// set to NaN. Never throws.
   virtual EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept = 0;
+
+  /// The neighbourhood graph the problem published with the latest
+  /// `evaluate` call (nodes: that call's evaluated columns), or null when it
+  /// published none, evaluated nothing or failed. Valid until the next
+  /// `evaluate`. Optional for optimizers (docs/swarm-learning.md); the
+  /// default, for objectives that never have one, is null.
+  virtual const NeighbourhoodGraph* neighbourhood() const noexcept { return nullptr; }
 
   std::int64_t remaining() const noexcept { return budget() - used(); }
   int dimension() const noexcept { return info().dimension; }

@@ -96,6 +96,10 @@ class ProblemShim final : public ProblemPort {
                     const std::string& path) noexcept override {
     return guarded([&] { impl_->record(x, rng, path); });
   }
+  PortStatus neighbourhood(NeighbourhoodGraph& out, bool& published) noexcept override {
+    published = false;
+    return guarded([&] { published = impl_->neighbourhood(out); });
+  }
 
  private:
   std::unique_ptr<Problem> impl_;

@@ -44,6 +44,8 @@ class ProblemPort {
   virtual PortStatus evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept = 0;
   virtual PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng,
                             const std::string& path) noexcept = 0;
+  /// Problem::neighbourhood: `published` says whether `out` holds a graph.
+  virtual PortStatus neighbourhood(NeighbourhoodGraph& out, bool& published) noexcept = 0;
 
  protected:
   ~ProblemPort() = default;  // destroyed only through the component's destroy()

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <noisebench/error.hpp>
+#include <noisebench/neighbourhood.hpp>
 #include <noisebench/rng.hpp>
 #include <noisebench/types.hpp>
 
@@ -70,6 +71,13 @@ class Problem {
                       const std::string& /*path*/) {
     throw EvaluationError("this problem cannot record an evaluation");
   }
+
+  /// Optional: the neighbourhood graph of the columns of the latest
+  /// `evaluate` batch (neighbourhood.hpp), e.g. which robots of a shared
+  /// arena could communicate. Writes it to `out` (sized to that batch) and
+  /// returns true; returns false when the problem publishes no graph for it
+  /// (the default). Called by the host right after each `evaluate`.
+  virtual bool neighbourhood(NeighbourhoodGraph& /*out*/) const { return false; }
 };
 
 }  // namespace noisebench

@@ -14,6 +14,6 @@
 namespace noisebench {
 
 inline constexpr const char* kSdkVersion = "0.1.0";
-inline constexpr std::uint32_t kAbiVersion = 1;
+inline constexpr std::uint32_t kAbiVersion = 2;
 
 }  // namespace noisebench
