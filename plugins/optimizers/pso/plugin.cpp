@@ -27,8 +27,9 @@ Schema schema() {
   s.add(Param::number("nw", 2.0, "neighbourhood weight: pull towards the best personal best of the neighbourhood")
             .at_least(0.0)
             .at_most(100.0));
-  s.add(Param::choice("topology", "ring", {"ring", "global", "von_neumann"},
-                      "neighbourhood: ring (k each side, by index), global (whole swarm), von_neumann (2-D torus)"));
+  s.add(Param::choice("topology", "ring", {"ring", "global", "von_neumann", "proximity"},
+                      "neighbourhood: ring (k each side, by index), global (whole swarm), von_neumann (2-D torus), "
+                      "proximity (the problem's latest neighbourhood graph; fallback ring with k = 1)"));
   s.add(Param::integer("neighbours", 1, "ring only: neighbours on each side of a particle (self always included)")
             .at_least(1)
             .at_most(1000000));

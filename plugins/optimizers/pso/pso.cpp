@@ -343,7 +343,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   const Aggregation& agg = s_.aggregate;
 
   // --- everything the loop uses, allocated once -----------------------------
-  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours);
+  Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours);
   Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
   Eigen::VectorXd fx(n), fp(n), believed(n);
   Sampler sampler(d, n, s_.samples);
@@ -363,7 +363,9 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
 
   OptimizerResult result;
   auto finish = [&](Eigen::Index m, const char* why) {
-    return finish_run(std::move(result), p, believed, m, init, sense, why);
+    OptimizerResult done = finish_run(std::move(result), p, believed, m, init, sense, why);
+    hood.annotate(done.message);
+    return done;
   };
   auto report = [&](Eigen::Index positions) {
     const Eigen::Index b = best_index(believed, n, sense);
@@ -375,6 +377,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
 
   // --- iteration 0: the initial positions become the personal bests ---------
   const EvalResult first = sampler.observe(objective, x, fx, sx);
+  hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
   const Eigen::Index m0 = first.evaluated;
   if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
   p = x;
@@ -402,12 +405,14 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
     move_particles(x, v, p, nbest, s_, bounds, ctx.algorithm);
 
     const EvalResult moved = sampler.observe(objective, x, fx, sx);
+    hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
     const Eigen::Index m = moved.evaluated;
     if (m == 0) break;
     bool more = moved.ok();
 
     if (s_.reevaluate && more && !objective.stopped()) {
       const EvalResult again = sampler.observe(objective, p, fp, sp);
+      hood.observe(objective, s_.samples, Neighbourhood::Update::unite);
       for (Eigen::Index i = 0; i < again.evaluated; ++i) {
         auto& h = history[static_cast<std::size_t>(i)];
         sampler.add(h, agg, fp, sp, i);

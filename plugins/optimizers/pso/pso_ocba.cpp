@@ -87,6 +87,10 @@ Schema ocba_schema() {
 
 PsoOcba::PsoOcba(std::string name, const nlohmann::json& params)
     : name_(std::move(name)), s_(Settings::from_json(params)), o_(OcbaSettings::from_json(params)) {
+  if (s_.topology == Topology::proximity) {
+    throw ParameterError(name_ + ": topology must be ring, global or von_neumann (proximity is for pso, pso_min, "
+                                 "pso_avg and pso_er), got \"proximity\"");
+  }
   if (s_.reevaluate) {
     throw ParameterError(name_ + ": reevaluate must be false (OCBA decides which candidates are sampled again), got true");
   }

@@ -12,17 +12,34 @@
 ///                largest divisor of N with R <= sqrt(N), C = N / R) and i sees
 ///                itself and its four grid neighbours (fewer when the torus is
 ///                thin: a prime N gives a 1 x N torus, i.e. a ring with k = 1).
+///   proximity    i sees itself and its neighbours in the neighbourhood graph
+///                the problem published with the latest evaluations
+///                (neighbourhood.hpp; the Khepera swarm scenario: the robots
+///                that came within communication range of particle i's robot).
+///                The graph changes every iteration: the one used for a move
+///                is the graph of the previous iteration's positions, united
+///                (noise-resistant variants) with that of the personal bests'
+///                re-evaluation. Column c of a batch is particle c / k (k the
+///                samples per position, 1 but for pso_er). Until the problem
+///                has published a graph, and for problems that publish none,
+///                it is the ring with k = 1, and the run's message says so
+///                (docs/swarm-learning.md).
 /// Every neighbourhood includes the particle itself, and its indices are
 /// sorted and distinct, so that ties between equal believed values go to the
 /// lowest index (deterministic and independent of the topology's layout).
 ///
-/// Pure and header-only so that tests can check the index sets directly.
+/// Header-only so that tests can check the index sets directly; the
+/// fixed topologies are pure functions of (i, N, k).
 ///
 /// Example:
 ///   auto n = noisebench::pso::neighbours(noisebench::pso::Topology::ring, 0, 20, 1);  // {0, 1, 19}
 #pragma once
 
+#include <noisebench/neighbourhood.hpp>
+#include <noisebench/objective.hpp>
 #include <noisebench/types.hpp>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -34,15 +51,16 @@
 namespace noisebench::pso {
 
 /// The neighbourhood structures the plugin offers (parameter `topology`).
-enum class Topology { ring, global, von_neumann };
+enum class Topology { ring, global, von_neumann, proximity };
 
-/// Parses the schema's choice string ("ring", "global", "von_neumann").
+/// Parses the schema's choice string ("ring", "global", "von_neumann", "proximity").
 inline Topology parse_topology(std::string_view s) {
   if (s == "ring") return Topology::ring;
   if (s == "global") return Topology::global;
   if (s == "von_neumann") return Topology::von_neumann;
-  throw std::invalid_argument("pso: topology must be one of ring, global, von_neumann, got \"" + std::string(s) +
-                              "\"");
+  if (s == "proximity") return Topology::proximity;
+  throw std::invalid_argument("pso: topology must be one of ring, global, von_neumann, proximity, got \"" +
+                              std::string(s) + "\"");
 }
 
 /// Rows of the Von Neumann torus for n particles: the largest divisor of n
@@ -58,8 +76,14 @@ inline int von_neumann_rows(int n) {
 /// The neighbourhood of particle `i` in a swarm of `n` (self included),
 /// sorted ascending without duplicates. `k` is the ring's reach on each side
 /// (ignored by the other topologies). Requires 0 <= i < n and k >= 1.
+/// `proximity` has no fixed neighbourhood: this gives its fallback, the ring
+/// with k = 1.
 inline std::vector<int> neighbours(Topology topology, int i, int n, int k) {
   std::vector<int> out;
+  if (topology == Topology::proximity) {
+    topology = Topology::ring;
+    k = 1;
+  }
   switch (topology) {
     case Topology::global:
       out.resize(static_cast<std::size_t>(n));
@@ -85,15 +109,25 @@ inline std::vector<int> neighbours(Topology topology, int i, int n, int k) {
              r * cols + (c + 1) % cols};
       break;
     }
+    case Topology::proximity:
+      break;  // mapped to the ring above
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-/// Every particle's neighbourhood, stored flat; built once per run.
+/// Every particle's neighbourhood, stored flat; built once per run. With
+/// `proximity` it also holds the latest graph (observe()) and counts, for the
+/// run's message, the distinct neighbours each particle had at each move.
 class Neighbourhood {
  public:
+  /// How observe() combines a newly published graph with the held one.
+  enum class Update {
+    replace,  ///< a new iteration: the published graph replaces the held one
+    unite,    ///< the same iteration: its edges are added to the held one
+  };
+
   Neighbourhood(Topology topology, int n, int k) : topology_(topology), n_(n) {
     offsets_.reserve(static_cast<std::size_t>(n) + 1);
     offsets_.push_back(0);
@@ -109,10 +143,71 @@ class Neighbourhood {
   int size() const noexcept { return n_; }
   Topology topology() const noexcept { return topology_; }
 
+  /// Proximity only (otherwise does nothing): takes the graph `objective`
+  /// published with its latest evaluation, if any, mapping column c to
+  /// particle c / samples (edges between a particle's own samples and to
+  /// columns beyond the swarm are dropped). When nothing was published the
+  /// held graph stays as it was.
+  void observe(const Objective& objective, int samples, Update how) {
+    if (topology_ != Topology::proximity) return;
+    const NeighbourhoodGraph* published = objective.neighbourhood();
+    if (published == nullptr) return;
+    if (how == Update::replace || !has_graph_) graph_.reset(static_cast<std::size_t>(n_));
+    has_graph_ = true;
+    const auto k = static_cast<std::size_t>(std::max(1, samples));
+    const auto n = static_cast<std::size_t>(n_);
+    for (std::size_t c = 0; c < published->size(); ++c) {
+      const std::size_t a = c / k;
+      if (a >= n) break;
+      for (int d : published->neighbours(c)) {
+        const std::size_t b = static_cast<std::size_t>(d) / k;
+        if (b < n) graph_.connect(a, b);
+      }
+    }
+  }
+
+  /// True once a proximity neighbourhood has a published graph.
+  bool has_graph() const noexcept { return has_graph_; }
+  /// The held graph (proximity; empty before the first publication).
+  const NeighbourhoodGraph& graph() const noexcept { return graph_; }
+
+  /// Proximity only: appends to a run's `message` what the neighbourhoods
+  /// were ("; topology proximity: ..."), the fallback included.
+  void annotate(std::string& message) const {
+    if (topology_ != Topology::proximity) return;
+    if (graph_moves_ == 0) {
+      message += "; topology proximity: the problem published no neighbourhood graph, so every move used the "
+                 "fallback ring with one neighbour on each side";
+      return;
+    }
+    message += fmt::format(
+        "; topology proximity: {:.4f} distinct neighbours per particle per move on average (self excluded), "
+        "from the problem's graph in {} of {} moves",
+        static_cast<double>(degree_sum_) / (static_cast<double>(graph_moves_) * n_), graph_moves_, moves_);
+    if (graph_moves_ < moves_) {
+      message += fmt::format(", the fallback ring with one neighbour on each side in {}", moves_ - graph_moves_);
+    }
+  }
+
+  /// Moves made so far (best() calls) and, of those, the ones that used a
+  /// published graph; the sum over those moves and particles of the number
+  /// of neighbours (self excluded).
+  std::int64_t moves() const noexcept { return moves_; }
+  std::int64_t graph_moves() const noexcept { return graph_moves_; }
+  std::int64_t degree_sum() const noexcept { return degree_sum_; }
+
   /// For each particle i, writes to best[i] the index of the neighbour with
   /// the best value in `values` (ties: lowest index). Allocation-free.
   template <class Values, class Out>
   void best(const Values& values, Sense sense, Out& best) const noexcept {
+    if (topology_ == Topology::proximity) {
+      ++moves_;
+      if (has_graph_) {
+        ++graph_moves_;
+        best_in_graph(values, sense, best);
+        return;
+      }
+    }
     if (topology_ == Topology::global) {
       int b = 0;
       for (int j = 1; j < n_; ++j) {
@@ -134,10 +229,41 @@ class Neighbourhood {
   }
 
  private:
+  // Self and the graph's neighbours in ascending order, strictly better wins:
+  // the same order and tie rule as the fixed tables, so a complete graph
+  // gives exactly `global` and a ring graph exactly `ring`.
+  template <class Values, class Out>
+  void best_in_graph(const Values& values, Sense sense, Out& best) const noexcept {
+    for (int i = 0; i < n_; ++i) {
+      const auto list = graph_.neighbours(static_cast<std::size_t>(i));
+      degree_sum_ += static_cast<std::int64_t>(list.size());
+      int b = -1;
+      auto consider = [&](int j) {
+        if (b < 0 || noisebench::better(sense, values[j], values[b])) b = j;
+      };
+      bool self_seen = false;
+      for (int j : list) {
+        if (!self_seen && j > i) {
+          consider(i);
+          self_seen = true;
+        }
+        consider(j);
+      }
+      if (!self_seen) consider(i);
+      best[i] = b;
+    }
+  }
+
   Topology topology_;
   int n_;
   std::vector<int> offsets_;
   std::vector<int> indices_;
+  // proximity
+  NeighbourhoodGraph graph_;
+  bool has_graph_ = false;
+  mutable std::int64_t moves_ = 0;
+  mutable std::int64_t graph_moves_ = 0;
+  mutable std::int64_t degree_sum_ = 0;
 };
 
 }  // namespace noisebench::pso
