@@ -1,7 +1,9 @@
 #include <noisebench/khepera/problem.hpp>
 
 #include <noisebench/error.hpp>
+#include <noisebench/suggest.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -27,16 +29,41 @@ std::size_t episode_robots(const KheperaSettings& s) noexcept {
   return s.scenario == 1 ? 1 : s.scenario == 2 ? 2 : s.robots;
 }
 
+/// Adds every pair of robots within comm_range of each other to a graph.
+class ContactObserver final : public StepObserver {
+ public:
+  ContactObserver(const Khepera& problem, NeighbourhoodGraph& contacts, bool every_step)
+      : problem_(problem), contacts_(contacts), every_step_(every_step) {}
+  void on_start(const Simulator& /*sim*/) override {
+    if (every_step_) problem_.add_contacts(contacts_);
+  }
+  void on_step(const Simulator& /*sim*/, int /*step*/) override {
+    if (every_step_) problem_.add_contacts(contacts_);
+  }
+
+ private:
+  const Khepera& problem_;
+  NeighbourhoodGraph& contacts_;
+  bool every_step_;
+};
+
 }  // namespace
 
 Schema khepera_schema() {
   Schema s;
-  s.add(Param::integer("scenario", 1, "1: one robot alone; 2: learner and a moving obstacle robot; "
-                                      "3: R learners share the arena")
-            .at_least(1)
-            .at_most(3));
-  s.add(Param::integer("robots", 2, "robots (candidates) per episode in scenario 3, R >= 2; ignored otherwise")
+  s.add(Param::any("scenario", 1,
+                   "1: one robot alone; 2: learner and a moving obstacle robot; 3: R learners share the arena; "
+                   "\"swarm\": scenario 3 that also publishes who came within comm_range of whom"));
+  s.add(Param::integer("robots", 2,
+                       "robots (candidates) per episode in scenarios 3 and swarm, R >= 2; ignored otherwise")
             .at_least(1));
+  s.add(Param::number("comm_range", 0.2, "swarm: two robots are neighbours within this centre distance, m")
+            .above(0.0));
+  s.add(Param::choice("comm_at", "episode", {"episode", "end"},
+                      "swarm: contacts counted at every pose of the episode, or at its last pose only"));
+  s.add(Param::number("comm_loss", 0.0, "swarm: probability that a contact between two robots is lost")
+            .at_least(0.0)
+            .at_most(1.0));
   s.add(Param::integer("steps", 240, "control steps per evaluation (paper: 240, about 30 s)").at_least(1));
   s.add(Param::number("arena_size", 1.0, "side of the square arena, m").above(0.0));
   s.add(Param::number("arena_corner", 0.1, "legs of the right-isosceles corner blocks, m (0: square)").at_least(0.0));
@@ -80,7 +107,21 @@ Schema khepera_schema() {
 KheperaSettings KheperaSettings::from_json(const json& given) {
   const json p = khepera_schema().resolve(given, kSubject, "", "");
   KheperaSettings k;
-  k.scenario = p.at("scenario").get<int>();
+  const json& scenario = p.at("scenario");
+  if (scenario.is_string() && scenario.get<std::string>() == "swarm") {
+    k.scenario = 3;
+    k.swarm = true;
+  } else if (scenario.is_number_integer() && scenario.get<long long>() >= 1 && scenario.get<long long>() <= 3) {
+    k.scenario = scenario.get<int>();
+  } else {
+    std::string hint;
+    if (scenario.is_string()) hint = did_you_mean(scenario.get<std::string>(), {"swarm"});
+    throw ParameterError(std::string(kSubject) + ": scenario must be 1, 2, 3 or \"swarm\", got " +
+                         show_value(scenario) + hint);
+  }
+  k.comm_range = p.at("comm_range").get<double>();
+  k.comm_at = p.at("comm_at").get<std::string>() == "end" ? CommAt::end : CommAt::episode;
+  k.comm_loss = p.at("comm_loss").get<double>();
   k.robots = p.at("robots").get<std::size_t>();
   k.steps = p.at("steps").get<int>();
   SimConfig& c = k.sim;
@@ -127,7 +168,9 @@ KheperaSettings KheperaSettings::from_json(const json& given) {
   }
 
   // Rules across parameters.
-  if (k.scenario == 3 && k.robots < 2) reject("robots", "be >= 2 in scenario 3", p.at("robots"));
+  if (k.scenario == 3 && k.robots < 2) {
+    reject("robots", k.swarm ? "be >= 2 in scenario swarm" : "be >= 2 in scenario 3", p.at("robots"));
+  }
   try {
     Simulator::validate(c);
     const std::size_t per_episode = episode_robots(k);
@@ -192,6 +235,7 @@ void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
     }
   }
   const auto count = static_cast<std::size_t>(x.cols());
+  if (settings_.swarm) graph_.reset(count);
   // Scenarios 1 and 2 score one candidate (slot 0) per episode; scenario 3
   // scores R. Ref guarantees unit inner stride: a column is 22 contiguous doubles.
   const std::size_t per = settings_.scenario == 3 ? sim_.robot_count() : 1;
@@ -204,9 +248,65 @@ void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
         use_filler(k);
       }
     }
-    sim_.run_episode(drivers_, settings_.steps, rng, terms_);
+    if (!settings_.swarm) {
+      sim_.run_episode(drivers_, settings_.steps, rng, terms_);
+    } else {
+      contacts_.reset(per);
+      ContactObserver contacts(*this, contacts_, settings_.comm_at == CommAt::episode);
+      sim_.run_episode(drivers_, settings_.steps, rng, terms_, &contacts);
+      if (settings_.comm_at == CommAt::end) add_contacts(contacts_);
+      add_episode_edges(first, count, rng);
+    }
     for (std::size_t k = 0; k < per && first + k < count; ++k) {
       out[static_cast<Eigen::Index>(first + k)] = terms_[k].fitness;
+    }
+  }
+}
+
+void Khepera::add_episode_edges(std::size_t first, std::size_t count, Rng& rng) {
+  const std::size_t per = sim_.robot_count();
+  // Contacts between scored robots (fillers carry no candidate), each lost
+  // with probability comm_loss: one draw per contact, in slot order, and
+  // none at all when the loss is 0 or 1, so those settings leave the
+  // episodes' random numbers exactly as in scenario 3.
+  const double loss = settings_.comm_loss;
+  for (std::size_t a = 0; a < per && first + a < count; ++a) {
+    for (int b : contacts_.neighbours(a)) {
+      const auto bs = static_cast<std::size_t>(b);
+      if (bs <= a || first + bs >= count) continue;
+      const bool lost = loss >= 1.0 || (loss > 0.0 && rng.bernoulli(loss));
+      if (!lost) graph_.connect(first + a, first + bs);
+    }
+  }
+  // The robot in slot a also drove columns a, a + R, ... of this batch: it
+  // knows those particles (no communication involved).
+  for (std::size_t a = 0; a < per && first + a < count; ++a) {
+    for (std::size_t earlier = a; earlier < first + a; earlier += per) graph_.connect(earlier, first + a);
+  }
+}
+
+bool Khepera::neighbourhood(NeighbourhoodGraph& out) const {
+  if (!settings_.swarm) return false;
+  out = graph_;
+  return true;
+}
+
+NeighbourhoodGraph Khepera::contacts_now() const {
+  NeighbourhoodGraph g(sim_.robot_count());
+  add_contacts(g);
+  return g;
+}
+
+void Khepera::add_contacts(NeighbourhoodGraph& g) const {
+  const std::size_t n = std::min(sim_.robot_count(), g.size());
+  const double r2 = settings_.comm_range * settings_.comm_range;
+  for (std::size_t a = 0; a < n; ++a) {
+    const Vec2 pa = sim_.pose(a).position;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const Vec2 pb = sim_.pose(b).position;
+      const double dx = pa.x - pb.x;
+      const double dy = pa.y - pb.y;
+      if (dx * dx + dy * dy <= r2) g.connect(a, b);
     }
   }
 }
@@ -296,7 +396,7 @@ json Khepera::trajectory(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng) {
   }
   return {{"format", "noisebench-khepera-trajectory"},
           {"version", 1},
-          {"scenario", settings_.scenario},
+          {"scenario", settings_.swarm ? json("swarm") : json(settings_.scenario)},
           {"steps", settings_.steps},
           {"control_period", c.control_period},
           {"v_max", c.v_max},

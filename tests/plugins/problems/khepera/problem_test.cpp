@@ -140,8 +140,7 @@ TEST(KheperaProblem, FixedObstacleControllerVector) {
 
 TEST(KheperaProblem, RejectsInvalidParameters) {
   EXPECT_EQ(rejection({{"scenario", 3}, {"robots", 1}}), "khepera: robots must be >= 2 in scenario 3, got 1");
-  EXPECT_NE(rejection({{"scenario", 4}}).find("khepera: scenario must be an integer in [1, 3], got 4"),
-            std::string::npos);
+  EXPECT_EQ(rejection({{"scenario", 4}}), "khepera: scenario must be 1, 2, 3 or \"swarm\", got 4");
   EXPECT_NE(rejection({{"robot_radius", -0.01}}).find("khepera: robot_radius must be a number > 0, got -0.01"),
             std::string::npos);
   EXPECT_NE(rejection({{"sensor_range", -0.05}}).find("khepera: sensor_range must"), std::string::npos);

@@ -24,6 +24,15 @@
 ///     together", generalised). When the batch size is not a multiple of R the
 ///     last episode's spare robots drive the `obstacle_controller` (fillers)
 ///     and are not scored, so every candidate meets R - 1 other robots.
+///  "swarm": scenario 3 (the same episodes of R = `robots` learners, a larger
+///     `arena_size` allowed) that also publishes, with each batch's values, the
+///     neighbourhood graph of the batch's columns (neighbourhood.hpp): columns
+///     a and b are neighbours when their robots came within `comm_range` of
+///     each other (centre to centre) during their shared episode
+///     (`comm_at` "episode") or at its end (`comm_at` "end"), each such contact
+///     lost with probability `comm_loss`; and when the same robot drove both
+///     (column c is driven by robot c mod R, so a batch larger than R gives a
+///     robot several particles, which it knows). docs/swarm-learning.md.
 ///
 /// Evaluate is allocation-free: the simulator and controllers are sized when
 /// the problem is built. One problem object is used by one thread at a time.
@@ -37,6 +46,7 @@
 
 #include <noisebench/khepera/controller.hpp>
 #include <noisebench/khepera/simulator.hpp>
+#include <noisebench/neighbourhood.hpp>
 #include <noisebench/params.hpp>
 #include <noisebench/problem.hpp>
 
@@ -55,8 +65,18 @@ namespace noisebench::khepera {
 Schema khepera_schema();
 
 /// The problem's settings after validation.
+/// When two robots of a swarm episode count as in contact (`comm_at`).
+enum class CommAt {
+  episode,  ///< within comm_range at any pose of the episode (start and after each step)
+  end,      ///< within comm_range at the episode's last pose
+};
+
 struct KheperaSettings {
-  int scenario = 1;
+  int scenario = 1;            ///< 1, 2, 3 (also 3 for "swarm")
+  bool swarm = false;          ///< scenario "swarm": scenario 3 plus the contact graph
+  double comm_range = 0.2;     ///< swarm: contact distance between robot centres, m
+  CommAt comm_at = CommAt::episode;
+  double comm_loss = 0.0;      ///< swarm: probability that a contact is lost
   std::size_t robots = 2;      ///< per episode in scenario 3
   int steps = 240;
   SimConfig sim;
@@ -96,6 +116,25 @@ class Khepera final : public Problem {
   /// Throws EvaluationError when the file cannot be written.
   void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override;
 
+  /// Scenario "swarm": the contact graph of the latest evaluate() batch (see
+  /// the file comment) and true; other scenarios: false.
+  bool neighbourhood(NeighbourhoodGraph& out) const override;
+
+  /// The contacts at the simulator's current poses, by robot slot: a and b
+  /// are connected when their centres are at most `comm_range` apart (any
+  /// scenario; tests place robots by hand through simulator()).
+  NeighbourhoodGraph contacts_now() const;
+  /// Adds the contacts at the current poses to `g` (sized to the robots);
+  /// allocation-free once g's lists have grown.
+  void add_contacts(NeighbourhoodGraph& g) const;
+
+  /// Scenario "swarm": the contacts of the latest episode by robot slot,
+  /// before `comm_loss` (empty in the other scenarios).
+  const NeighbourhoodGraph& last_contacts() const noexcept { return contacts_; }
+
+  /// The simulator (tests place robots by hand through it).
+  Simulator& simulator() noexcept { return sim_; }
+
   /// The trajectory of one evaluation of `x` as JSON:
   ///   { "format": "noisebench-khepera-trajectory", "version": 1,
   ///     "scenario", "steps", "control_period", "v_max", "robot_radius",
@@ -125,6 +164,7 @@ class Khepera final : public Problem {
  private:
   void load(std::size_t slot, const double* weights) noexcept;
   void use_filler(std::size_t slot) noexcept;
+  void add_episode_edges(std::size_t first, std::size_t count, Rng& rng);
 
   KheperaSettings settings_;
   Simulator sim_;
@@ -132,6 +172,8 @@ class Khepera final : public Problem {
   std::vector<NeuralController> learners_;      // one per robot slot
   std::vector<Controller*> drivers_;            // what drives each robot this episode
   std::vector<FitnessTerms> terms_;
+  NeighbourhoodGraph contacts_;  // swarm: this episode's contacts, by slot
+  NeighbourhoodGraph graph_;     // swarm: the latest batch's graph, by column
 };
 
 }  // namespace noisebench::khepera
