@@ -94,6 +94,7 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     OptimizerResult result = optimizer->run(objective, context);
     rec.evaluations = objective.used();
     rec.iterations = result.iterations;
+    rec.message = result.message;
     out.trace_csv = trace.take();
     if (objective.failed()) throw EvaluationError(objective.failure());
     if (objective.used() > objective.budget()) {

@@ -67,6 +67,7 @@ json RunRecord::to_json() const {
          {"trace", trace},
          {"wall_s", wall_s}};
   if (!error.empty()) j["error"] = error;
+  if (!message.empty()) j["message"] = message;
   return j;
 }
 
@@ -94,6 +95,7 @@ RunRecord RunRecord::from_json(const json& j) {
   r.trace = j.value("trace", "");
   r.wall_s = j.value("wall_s", 0.0);
   r.error = j.value("error", "");
+  r.message = j.value("message", "");
   return r;
 }
 

@@ -46,6 +46,7 @@ struct RunRecord {
   std::string trace;                      ///< path of the trace, relative to the store
   double wall_s = 0.0;
   std::string error;                      ///< when not ok
+  std::string message;                    ///< the optimizer's termination message (OptimizerResult::message)
 
   nlohmann::json to_json() const;
   static RunRecord from_json(const nlohmann::json& j);
