@@ -3,3 +3,8 @@
 add_test(NAME reproduce_pugh2005_quick
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reproduce_quick.sh" "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
 set_tests_properties(reproduce_pugh2005_quick PROPERTIES TIMEOUT 600)
+
+# examples/swarm-learning.json reduced, and its report script, end to end.
+add_test(NAME swarm_learning_quick
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/swarm_learning_quick.sh" "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
+set_tests_properties(swarm_learning_quick PROPERTIES TIMEOUT 300)
