@@ -138,3 +138,17 @@ TEST(BadInput, BrokenPluginDirectory) {
   EXPECT_NE(r.out.find("plugin ABI version 999 does not match"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
+
+TEST(BadInput, SwarmScenarioTypoSuggestsSwarm) {
+  json d = good();
+  d["problems"][0] = {{"plugin", "khepera"}, {"params", {{"scenario", "swarn"}}}};
+  expect_refused(d.dump(), "FILE: khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean "
+                           "'swarm'? (at /problems/0)");
+}
+
+TEST(BadInput, ProximityTopologyTypoSuggestsProximity) {
+  json d = good();
+  d["optimizers"][0] = {{"plugin", "pso"}, {"params", {{"topology", "proximty"}}}};
+  expect_refused(d.dump(), "pso: topology must be one of ring, global, von_neumann, proximity, got \"proximty\"; did "
+                           "you mean 'proximity'? (at /optimizers/0/params/topology in FILE)");
+}
