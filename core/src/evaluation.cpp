@@ -46,6 +46,7 @@ BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, 
 EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) noexcept {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Index cols = x.cols();
+  has_graph_ = false;
   if (failed_) {
     out.setConstant(kNaN);
     return {0, EvalStatus::failed};
@@ -75,6 +76,7 @@ EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) no
   } catch (const std::exception& e) {
     failed_ = true;
     failure_ = e.what();
+    has_graph_ = false;
     out.setConstant(kNaN);
     return {0, EvalStatus::failed};
   }
@@ -86,6 +88,7 @@ EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) no
 
 void BudgetedObjective::observe(const CandidatesRef& x, ValuesRef values) {
   problem_.evaluate(x, values, problem_rng_);
+  has_graph_ = problem_.neighbourhood(graph_);
   check_finite(values, "problem");
   if (!noise_.empty()) noise_.apply(x, values, noise_rng_);
 }

@@ -258,4 +258,17 @@ TEST(BadInput, TheCellCapIsAFlag) {
                        ": sweep must expand to at most 1 combinations (--max-cells), got {\"sigma\":[0,1]} (2 "
                        "combinations) (at /noise/0/sweep)\n");
   EXPECT_EQ(test::noisebench("validate " + q(dir / "m.json") + " --max-cells 2").exit_code, 0);
+
+TEST(BadInput, SwarmScenarioTypoSuggestsSwarm) {
+  json d = good();
+  d["problems"][0] = {{"plugin", "khepera"}, {"params", {{"scenario", "swarn"}}}};
+  expect_refused(d.dump(), "FILE: khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean "
+                           "'swarm'? (at /problems/0)");
+}
+
+TEST(BadInput, ProximityTopologyTypoSuggestsProximity) {
+  json d = good();
+  d["optimizers"][0] = {{"plugin", "pso"}, {"params", {{"topology", "proximty"}}}};
+  expect_refused(d.dump(), "pso: topology must be one of ring, global, von_neumann, proximity, got \"proximty\"; did "
+                           "you mean 'proximity'? (at /optimizers/0/params/topology in FILE)");
 }

@@ -52,6 +52,8 @@ class BudgetedObjective final : public Objective {
   std::int64_t used() const noexcept override { return used_; }
   bool stopped() const noexcept override { return failed_ || used_ >= budget_; }
   EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept override;
+  /// The graph the problem published with the latest batch, or null.
+  const NeighbourhoodGraph* neighbourhood() const noexcept override { return has_graph_ ? &graph_ : nullptr; }
 
   /// True when an evaluation failed; `failure()` says why.
   bool failed() const noexcept { return failed_; }
@@ -70,6 +72,8 @@ class BudgetedObjective final : public Objective {
   Rng& noise_rng_;
   bool failed_ = false;
   std::string failure_;
+  NeighbourhoodGraph graph_;
+  bool has_graph_ = false;
 
   // Problem, finiteness check, noise stack on a batch within the budget.
   void observe(const CandidatesRef& x, ValuesRef values);

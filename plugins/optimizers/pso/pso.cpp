@@ -361,6 +361,13 @@ Settings Settings::from_json(const nlohmann::json& p) {
       p.at("neighbourhood_best").get<std::string>() == "position" ? Attractor::position : Attractor::personal_best;
   s.coefficients = p.at("coefficients").get<std::string>() == "per_particle" ? Coefficients::per_particle
                                                                               : Coefficients::per_dimension;
+  // A proximity graph comes with a batch of the whole swarm; asynchronous
+  // updates evaluate one particle at a time, so there is no graph to follow.
+  if (s.topology == Topology::proximity && s.update == Update::asynchronous) {
+    throw ParameterError(
+        "pso: update must be \"synchronous\" with topology \"proximity\" (its graph comes with a whole swarm's "
+        "batch), got \"asynchronous\"");
+  }
   return s;
 }
 
@@ -418,7 +425,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   const Aggregation& agg = s_.aggregate;
 
   // --- everything the loop uses, allocated once -----------------------------
-  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
+  Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
   Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
   Eigen::VectorXd fx(n), fp(n), believed(n);
   Sampler sampler(d, n, s_.samples);
@@ -448,7 +455,9 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
 
   OptimizerResult result;
   auto finish = [&](Eigen::Index m, const char* why) {
-    return finish_run(std::move(result), p, believed, m, init, sense, why);
+    OptimizerResult done = finish_run(std::move(result), p, believed, m, init, sense, why);
+    hood.annotate(done.message);
+    return done;
   };
   auto report = [&](Eigen::Index positions) {
     const Eigen::Index b = best_index(believed, n, sense);
@@ -460,6 +469,7 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
 
   // --- iteration 0: the initial positions become the personal bests ---------
   const EvalResult first = sampler.observe(objective, x, fx, sx);
+  hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
   const Eigen::Index m0 = first.evaluated;
   if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
   p = x;
@@ -546,12 +556,14 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
     }
 
     const EvalResult moved = sampler.observe(objective, x, fx, sx);
+    hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
     const Eigen::Index m = moved.evaluated;
     if (m == 0) break;
     bool more = moved.ok();
 
     if (s_.reevaluate && more && !objective.stopped()) {
       const EvalResult again = sampler.observe(objective, p, fp, sp);
+      hood.observe(objective, s_.samples, Neighbourhood::Update::unite);
       for (Eigen::Index i = 0; i < again.evaluated; ++i) {
         auto& h = history[static_cast<std::size_t>(i)];
         sampler.add(h, agg, fp, sp, i);
