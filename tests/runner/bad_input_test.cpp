@@ -258,6 +258,7 @@ TEST(BadInput, TheCellCapIsAFlag) {
                        ": sweep must expand to at most 1 combinations (--max-cells), got {\"sigma\":[0,1]} (2 "
                        "combinations) (at /noise/0/sweep)\n");
   EXPECT_EQ(test::noisebench("validate " + q(dir / "m.json") + " --max-cells 2").exit_code, 0);
+}
 
 TEST(BadInput, SwarmScenarioTypoSuggestsSwarm) {
   json d = good();
