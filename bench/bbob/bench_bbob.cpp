@@ -48,7 +48,8 @@ Eigen::MatrixXd batch(int d) {
 }
 
 std::unique_ptr<noisebench::Problem> make(int id, int d) {
-  return registry().make_problem(id > 100 ? "bbob_noisy" : "bbob", {{"function", id}, {"instance", 1}, {"dimension", d}});
+  return registry().make_problem(id > 100 ? "bbob_noisy" : "bbob",
+                                 {{"function", id}, {"instance", 1}, {"dimension", d}});
 }
 
 void bm_function(benchmark::State& state, int id, int d) {

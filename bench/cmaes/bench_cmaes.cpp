@@ -96,9 +96,7 @@ class PluginRun {
   std::int64_t budget_;
 };
 
-std::int64_t plugin_budget(int n) {
-  return static_cast<std::int64_t>(default_lambda(n)) * (generations(n) + 1);
-}
+std::int64_t plugin_budget(int n) { return static_cast<std::int64_t>(default_lambda(n)) * (generations(n) + 1); }
 
 void report_per_eval(benchmark::State& state, double evals_per_iteration) {
   state.SetItemsProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * evals_per_iteration));
@@ -146,9 +144,8 @@ struct PagmoSphere {
 /// One run of pagmo2's CMA-ES; returns the fevals its problem counted and
 /// stores the best value found.
 std::uint64_t pagmo_run(int n, double& best) {
-  const pagmo::algorithm algorithm{pagmo::cmaes(static_cast<unsigned>(generations(n)), -1, -1, -1, -1,
-                                                0.3, 0.0, 0.0, false, false,
-                                                static_cast<unsigned>(kSeed))};
+  const pagmo::algorithm algorithm{pagmo::cmaes(static_cast<unsigned>(generations(n)), -1, -1, -1, -1, 0.3, 0.0, 0.0,
+                                                false, false, static_cast<unsigned>(kSeed))};
   pagmo::population pop{pagmo::problem{PagmoSphere{static_cast<unsigned>(n)}},
                         static_cast<pagmo::population::size_type>(default_lambda(n)), static_cast<unsigned>(kSeed)};
   pop = algorithm.evolve(pop);
@@ -201,8 +198,9 @@ void bm_pagmo(benchmark::State& state, int n) {
 int main(int argc, char** argv) {
   for (const int n : {30, 100}) {
     const std::string family = "cmaes/sphere/d:" + std::to_string(n);
-    benchmark::RegisterBenchmark((family + "/plugin").c_str(), [n](benchmark::State& s) { bm_plugin(s, n); })
-        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((family + "/plugin").c_str(), [n](benchmark::State& s) {
+      bm_plugin(s, n);
+    })->Unit(benchmark::kMillisecond);
 #if defined(NOISEBENCH_BENCH_PAGMO)
     benchmark::RegisterBenchmark((family + "/pagmo2").c_str(), [n](benchmark::State& s) { bm_pagmo(s, n); })
         ->Unit(benchmark::kMillisecond)

@@ -71,11 +71,13 @@ Eigen::MatrixXd candidate_pool(Eigen::Index batch) {
 class ObjectivePath {
  public:
   explicit ObjectivePath(bool noisy)
-      : problem_(registry().make_problem("sphere", {{"dimension", kDim}})), info_(problem_->info()),
-        problem_rng_(3), noise_rng_(4) {
+      : problem_(registry().make_problem("sphere", {{"dimension", kDim}})),
+        info_(problem_->info()),
+        problem_rng_(3),
+        noise_rng_(4) {
     if (noisy) noise_.push(registry().make_noise("gaussian", {{"sigma", kSigma}}), "gaussian", info_);
-    objective_ = std::make_unique<noisebench::BudgetedObjective>(*problem_, info_, noise_, kBudget, problem_rng_,
-                                                                  noise_rng_);
+    objective_ =
+        std::make_unique<noisebench::BudgetedObjective>(*problem_, info_, noise_, kBudget, problem_rng_, noise_rng_);
   }
   // Through the Objective interface, as an optimizer plugin calls it.
   void operator()(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::VectorXd> out) {

@@ -105,15 +105,15 @@ int main(int argc, char** argv) {
     };
   };
   const std::string d = "/sphere/d:" + std::to_string(kDimension);
-  benchmark::RegisterBenchmark(("ga" + d).c_str(), guarded([](benchmark::State& s) {
-                                 bench_optimizer(s, &registry, "ga");
-                               }))->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("ga_min" + d).c_str(), guarded([](benchmark::State& s) {
-                                 bench_optimizer(s, &registry, "ga_min");
-                               }))->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("objective" + d).c_str(), guarded([](benchmark::State& s) {
-                                 bench_objective_only(s, &registry);
-                               }))->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("ga" + d).c_str(),
+                               guarded([](benchmark::State& s) { bench_optimizer(s, &registry, "ga"); }))
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("ga_min" + d).c_str(),
+                               guarded([](benchmark::State& s) { bench_optimizer(s, &registry, "ga_min"); }))
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("objective" + d).c_str(),
+                               guarded([](benchmark::State& s) { bench_objective_only(s, &registry); }))
+      ->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

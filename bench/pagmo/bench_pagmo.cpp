@@ -102,7 +102,8 @@ unsigned plugin_seed(std::uint64_t seed) { return static_cast<unsigned>(noiseben
 
 pagmo::algorithm direct_algorithm(const std::string& name) {
   const unsigned seed = plugin_seed(kSeed + 1);
-  if (name == "cmaes") return pagmo::algorithm{pagmo::cmaes(kGenerations, -1, -1, -1, -1, 0.5, 0, 0, false, true, seed)};
+  if (name == "cmaes")
+    return pagmo::algorithm{pagmo::cmaes(kGenerations, -1, -1, -1, -1, 0.5, 0, 0, false, true, seed)};
   return pagmo::algorithm{pagmo::de(kGenerations, 0.8, 0.9, 2, 0, 0, seed)};
 }
 
@@ -166,7 +167,9 @@ int main(int argc, char** argv) {
     const std::string family = "pagmo/" + name + "/sphere/d:" + std::to_string(kDim);
     benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin, name)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark((family + "/direct").c_str(), bm_direct, name)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark((family + "/ratio").c_str(), bm_ratio, name)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+    benchmark::RegisterBenchmark((family + "/ratio").c_str(), bm_ratio, name)
+        ->Unit(benchmark::kMicrosecond)
+        ->MinTime(2.0);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -160,8 +160,8 @@ struct PagmoSphere {
 /// problem counted and stores the best value found.
 std::uint64_t pagmo_run(double& best) {
   constexpr unsigned kGenerations = 400, kVariant = 5, kLbest = 2, kNeighbParam = 2;
-  const pagmo::algorithm algorithm{pagmo::pso(kGenerations, 0.6, 2.0, 2.0, 0.5, kVariant, kLbest, kNeighbParam,
-                                              false, static_cast<unsigned>(kSeed))};
+  const pagmo::algorithm algorithm{pagmo::pso(kGenerations, 0.6, 2.0, 2.0, 0.5, kVariant, kLbest, kNeighbParam, false,
+                                              static_cast<unsigned>(kSeed))};
   pagmo::population pop{pagmo::problem{PagmoSphere{}}, kSwarm, static_cast<unsigned>(kSeed)};
   pop = algorithm.evolve(pop);
   best = pop.champion_f()[0];
@@ -172,9 +172,8 @@ std::uint64_t pagmo_run(double& best) {
 void report_per_eval(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kBudget);
   // Seconds (CPU) per evaluation, printed with an SI prefix (e.g. 140ns).
-  state.counters["per_eval"] = benchmark::Counter(static_cast<double>(kBudget),
-                                                  benchmark::Counter::kIsIterationInvariantRate |
-                                                      benchmark::Counter::kInvert);
+  state.counters["per_eval"] = benchmark::Counter(
+      static_cast<double>(kBudget), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void bm_plugin(benchmark::State& state) {

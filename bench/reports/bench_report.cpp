@@ -56,10 +56,14 @@ fs::path make_store() {
         for (int o = 0; o < 5; ++o) {
           const std::string label = fmt::format("{} d={}", problem, d);
           json layers = json::array();
-          if (std::string(noise) != "none") layers.push_back({{"plugin", "gaussian"}, {"label", noise}, {"params", {{"sigma", 1.0}}}});
+          if (std::string(noise) != "none")
+            layers.push_back({{"plugin", "gaussian"}, {"label", noise}, {"params", {{"sigma", 1.0}}}});
           cells.push_back({{"cell", cell},
                            {"budget", 20 * kIterations},
-                           {"problem", {{"plugin", problem}, {"label", label}, {"params", {{"dimension", d}, {"lower", -5.12}, {"upper", 5.12}}}}},
+                           {"problem",
+                            {{"plugin", problem},
+                             {"label", label},
+                             {"params", {{"dimension", d}, {"lower", -5.12}, {"upper", 5.12}}}}},
                            {"noise", {{"label", noise}, {"layers", layers}}},
                            {"optimizer", {{"plugin", "pso"}, {"label", kOptimizers[o]}, {"params", json::object()}}}});
           for (int r = 0; r < kRunsPerCell; ++r) {
@@ -70,12 +74,23 @@ fs::path make_store() {
             for (int i = 0; i < kIterations; ++i) {
               f *= std::exp(-rate * u(g) * 2);
               const double believed = f - std::fabs(u(g) - 0.5);
-              text += fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", i, 20 * (i + 1), f, believed, f * 1.5, u(g));
+              text +=
+                  fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", i, 20 * (i + 1), f, believed, f * 1.5, u(g));
             }
             std::ofstream(dir / trace) << text;
-            runs << json{{"cell", cell}, {"problem", label}, {"noise", noise}, {"optimizer", kOptimizers[o]}, {"run", r},
-                         {"seed", r}, {"status", "ok"}, {"evaluations", 20 * kIterations}, {"budget", 20 * kIterations},
-                         {"iterations", kIterations}, {"value", f}, {"believed", f}, {"trace", trace}}
+            runs << json{{"cell", cell},
+                         {"problem", label},
+                         {"noise", noise},
+                         {"optimizer", kOptimizers[o]},
+                         {"run", r},
+                         {"seed", r},
+                         {"status", "ok"},
+                         {"evaluations", 20 * kIterations},
+                         {"budget", 20 * kIterations},
+                         {"iterations", kIterations},
+                         {"value", f},
+                         {"believed", f},
+                         {"trace", trace}}
                         .dump()
                  << "\n";
             ++g_runs;
@@ -124,16 +139,15 @@ int main(int argc, char** argv) {
   }
   static const fs::path store = make_store();
   for (const bool figures : {false, true}) {
-    benchmark::RegisterBenchmark(fmt::format("report/runs:{}/iterations:{}/{}", g_runs, kIterations,
-                                             figures ? "figures" : "no_figures")
-                                     .c_str(),
-                                 [figures](benchmark::State& s) {
-                                   const auto t0 = std::chrono::steady_clock::now();
-                                   report(s, registry, store, figures);
-                                   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-                                                       static_cast<double>(std::max<benchmark::IterationCount>(1, s.iterations()));
-                                   s.counters["ratio_to_goal"] = secs / kGoalSeconds;
-                                 })
+    benchmark::RegisterBenchmark(
+        fmt::format("report/runs:{}/iterations:{}/{}", g_runs, kIterations, figures ? "figures" : "no_figures").c_str(),
+        [figures](benchmark::State& s) {
+          const auto t0 = std::chrono::steady_clock::now();
+          report(s, registry, store, figures);
+          const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                              static_cast<double>(std::max<benchmark::IterationCount>(1, s.iterations()));
+          s.counters["ratio_to_goal"] = secs / kGoalSeconds;
+        })
         ->Iterations(1)
         ->UseRealTime()
         ->Unit(benchmark::kSecond);

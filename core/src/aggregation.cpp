@@ -14,8 +14,7 @@ std::string exponent_text(double s) {
 }
 
 [[noreturn]] void bad_spec(const nlohmann::json& spec) {
-  throw ParameterError("aggregate must be one of worst, best, mean, median or {\"power\": s}, got " +
-                       show_value(spec));
+  throw ParameterError("aggregate must be one of worst, best, mean, median or {\"power\": s}, got " + show_value(spec));
 }
 
 }  // namespace

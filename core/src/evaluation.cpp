@@ -35,9 +35,13 @@ void NoiseStack::apply(const CandidatesRef& x, ValuesRef values, Rng& rng) {
   }
 }
 
-BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, NoiseStack& noise,
-                                     std::int64_t budget, Rng& problem_rng, Rng& noise_rng)
-    : problem_(problem), info_(info), noise_(noise), budget_(budget), problem_rng_(problem_rng),
+BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, NoiseStack& noise, std::int64_t budget,
+                                     Rng& problem_rng, Rng& noise_rng)
+    : problem_(problem),
+      info_(info),
+      noise_(noise),
+      budget_(budget),
+      problem_rng_(problem_rng),
       noise_rng_(noise_rng) {}
 
 // This is the path of every evaluation of every run (one call per point for

@@ -33,8 +33,8 @@ class TraceObserver final : public Observer {
       }
     }
     try {
-      csv_ += fmt::format("{},{},{},{},{},{}\n", r.iteration, r.evaluations, csv_number(truth),
-                          csv_number(r.believed), csv_number(r.population_mean), csv_number(r.positions_mean));
+      csv_ += fmt::format("{},{},{},{},{},{}\n", r.iteration, r.evaluations, csv_number(truth), csv_number(r.believed),
+                          csv_number(r.population_mean), csv_number(r.positions_mean));
     } catch (...) {
       // Out of memory while tracing: the run itself goes on.
     }
@@ -98,8 +98,8 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     out.trace_csv = trace.take();
     if (objective.failed()) throw EvaluationError(objective.failure());
     if (objective.used() > objective.budget()) {
-      throw EvaluationError(fmt::format("used {} evaluations, over the budget of {}", objective.used(),
-                                        objective.budget()));
+      throw EvaluationError(
+          fmt::format("used {} evaluations, over the budget of {}", objective.used(), objective.budget()));
     }
     if (!trace.error().empty()) throw EvaluationError("noise-free value of a recommendation: " + trace.error());
 
@@ -108,7 +108,8 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     const AssessmentResult a = assess(*problem, info, result, matrix.assessment, assessment_rng);
     rec.value = a.value;
     rec.assessment = a.method;
-    rec.recommendation.assign(result.recommendation.data(), result.recommendation.data() + result.recommendation.size());
+    rec.recommendation.assign(result.recommendation.data(),
+                              result.recommendation.data() + result.recommendation.size());
   } catch (const std::exception& e) {
     rec.status = "failed";
     rec.error = e.what();

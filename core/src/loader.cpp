@@ -37,8 +37,8 @@ class LoadedLibrary {
 namespace {
 
 std::string rebuild_hint(const fs::path& file) {
-  return fmt::format("rebuild {} against noisebench {} (ABI {}, toolchain {})", file.filename().string(),
-                     kSdkVersion, kAbiVersion, NOISEBENCH_TOOLCHAIN);
+  return fmt::format("rebuild {} against noisebench {} (ABI {}, toolchain {})", file.filename().string(), kSdkVersion,
+                     kAbiVersion, NOISEBENCH_TOOLCHAIN);
 }
 
 [[noreturn]] void port_failed(const ComponentInfo& info, const char* what, const PortStatus& st) {
@@ -176,9 +176,10 @@ void Registry::load_library(const fs::path& file) {
     throw PluginLoadError(fmt::format("{}: cannot load library: {}", path.string(), e.what()));
   }
   if (!lib.has(NOISEBENCH_ENTRY_SYMBOL)) {
-    throw PluginLoadError(fmt::format("{}: not a noisebench plugin (no entry symbol '{}'; define one with "
-                                      "NOISEBENCH_PLUGIN)",
-                                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
+    throw PluginLoadError(
+        fmt::format("{}: not a noisebench plugin (no entry symbol '{}'; define one with "
+                    "NOISEBENCH_PLUGIN)",
+                    path.string(), NOISEBENCH_ENTRY_SYMBOL));
   }
   // NOISEBENCH_PLUGIN defines the entry symbol as a data object holding a
   // pointer to a function in the same library. Anything else (a plain
@@ -196,23 +197,26 @@ void Registry::load_library(const fs::path& file) {
     const auto* symbol = static_cast<const ElfW(Sym)*>(entry_symbol);
     const unsigned type = ELF64_ST_TYPE(symbol->st_info);
     if (type == STT_FUNC || type == STT_GNU_IFUNC) {
-      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is a function, not the "
-                                        "data alias NOISEBENCH_PLUGIN defines; define the plugin with "
-                                        "NOISEBENCH_PLUGIN)",
-                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+      throw PluginLoadError(
+          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is a function, not the "
+                      "data alias NOISEBENCH_PLUGIN defines; define the plugin with "
+                      "NOISEBENCH_PLUGIN)",
+                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
     }
     if (type != STT_OBJECT || symbol->st_size < sizeof(void*)) {
-      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is not a pointer to the "
-                                        "entry function; define the plugin with NOISEBENCH_PLUGIN)",
-                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+      throw PluginLoadError(
+          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is not a pointer to the "
+                      "entry function; define the plugin with NOISEBENCH_PLUGIN)",
+                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
     }
     void* target = nullptr;
     std::memcpy(&target, address, sizeof target);
     Dl_info in{};
     if (target == nullptr || ::dladdr(target, &in) == 0 || in.dli_fbase != where.dli_fbase) {
-      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' does not point into the "
-                                        "library; define the plugin with NOISEBENCH_PLUGIN)",
-                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
+      throw PluginLoadError(
+          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' does not point into the "
+                      "library; define the plugin with NOISEBENCH_PLUGIN)",
+                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
     }
   }
   auto entry = lib.get_alias<const noisebench_descriptor*()>(NOISEBENCH_ENTRY_SYMBOL);
@@ -250,8 +254,8 @@ void Registry::load_library(const fs::path& file) {
     try {
       info.schema = Schema::from_json(json::parse(c.schema_json));
     } catch (const std::exception& e) {
-      throw PluginLoadError(fmt::format("{}: component '{}' has an invalid schema: {}", path.string(), info.name,
-                                        e.what()));
+      throw PluginLoadError(
+          fmt::format("{}: component '{}' has an invalid schema: {}", path.string(), info.name, e.what()));
     }
     info.library = path;
     info.library_sdk_version = d->sdk_version;
@@ -285,7 +289,8 @@ const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) co
   const ComponentInfo* c = find(name);
   if (c != nullptr && c->kind == kind) return *c;
   if (c != nullptr) {
-    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name, to_string(c->kind), to_string(kind)));
+    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name, to_string(c->kind),
+                                  to_string(kind)));
   }
   throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), name, did_you_mean(name, names(kind))));
 }
@@ -315,9 +320,9 @@ void* Registry::create_port(const ComponentInfo& info, const json& params) const
   char error[2048] = {0};
   void* port = info.raw->create(info.raw->context, params.dump().c_str(), error, sizeof error);
   if (port == nullptr) {
-    throw ConfigError(error[0] != '\0' ? std::string(error)
-                                       : fmt::format("{} '{}': create failed without a message",
-                                                     to_string(info.kind), info.name));
+    throw ConfigError(error[0] != '\0'
+                          ? std::string(error)
+                          : fmt::format("{} '{}': create failed without a message", to_string(info.kind), info.name));
   }
   return port;
 }

@@ -94,8 +94,8 @@ json read_json_file(const fs::path& file) {
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxJsonFileBytes) {
-      throw ConfigError(fmt::format("{}: must be a JSON file of at most {} MiB, got more", file.string(),
-                                    kMaxJsonFileBytes >> 20));
+      throw ConfigError(
+          fmt::format("{}: must be a JSON file of at most {} MiB, got more", file.string(), kMaxJsonFileBytes >> 20));
     }
   }
   return parse_json_text(text, file.string());
@@ -120,8 +120,8 @@ class Ctx {
 
   [[noreturn]] void fail(const std::string& pointer, const std::string& field, const std::string& rule,
                          const json& value, const std::string& hint = "") const {
-    throw ConfigError(fmt::format("{}: {} must {}, got {}{}{}", file_, field, rule, show_value(value), hint,
-                                  where(pointer, "")));
+    throw ConfigError(
+        fmt::format("{}: {} must {}, got {}{}{}", file_, field, rule, show_value(value), hint, where(pointer, "")));
   }
 
   void only(const json& obj, const std::string& pointer, const std::vector<std::string>& allowed) const {
@@ -146,10 +146,11 @@ class Ctx {
     if (!v.is_number_integer() && !(v.is_number_float() && v.get<double>() == std::floor(v.get<double>()))) {
       fail(pointer, field, low, v);
     }
-    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(max)) fail(pointer, field, high, v);
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(max))
+      fail(pointer, field, high, v);
     if (v.is_number_float() && v.get<double>() > 9.2e18) fail(pointer, field, high, v);
     if (v.is_number_float() && v.get<double>() < -9.2e18) fail(pointer, field, low, v);
-    const auto n = v.is_number_unsigned() ? static_cast<std::int64_t>(v.get<std::uint64_t>())
+    const auto n = v.is_number_unsigned()  ? static_cast<std::int64_t>(v.get<std::uint64_t>())
                    : v.is_number_integer() ? v.get<std::int64_t>()
                                            : static_cast<std::int64_t>(v.get<double>());
     if (n < min) fail(pointer, field, low, v);
@@ -177,7 +178,8 @@ class Ctx {
       fail(pointer, "label", "not contain '|' (it separates the labels in a cell's key, which seeds its runs)", label);
     }
     for (const char c : label) {
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) fail(pointer, "label", "not contain control characters", label);
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        fail(pointer, "label", "not contain control characters", label);
     }
   }
 
@@ -218,14 +220,15 @@ std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string&
     if (!v.contains(key)) ctx.fail(at, field, fmt::format("have '{}' (a range is {{\"from\": a, \"to\": b}})", key), v);
   }
   const json step = v.contains("step") ? v.at("step") : json(1);
-  for (const auto& [key, x] : {std::pair<const char*, const json&>{"from", v.at("from")}, {"to", v.at("to")},
-                               {"step", step}}) {
+  for (const auto& [key, x] :
+       {std::pair<const char*, const json&>{"from", v.at("from")}, {"to", v.at("to")}, {"step", step}}) {
     if (!x.is_number()) ctx.fail(at + "/" + key, field + "." + key, "be a number", x);
   }
   const bool integral = v.at("from").is_number_integer() && v.at("to").is_number_integer() && step.is_number_integer();
   const double from = v.at("from").get<double>(), to = v.at("to").get<double>(), by = step.get<double>();
   if (!(by > 0.0)) ctx.fail(at + "/step", field + ".step", "be > 0", step);
-  if (!(from <= to)) ctx.fail(at + "/to", field + ".to", fmt::format("be >= from ({})", show_value(v.at("from"))), v.at("to"));
+  if (!(from <= to))
+    ctx.fail(at + "/to", field + ".to", fmt::format("be >= from ({})", show_value(v.at("from"))), v.at("to"));
   const double count = std::floor((to - from) / by + 1e-9) + 1;
   if (!(count <= static_cast<double>(kMaxValues))) {
     ctx.fail(at, field, fmt::format("expand to at most {} values", kMaxValues), v);
@@ -351,9 +354,9 @@ std::vector<ComponentSpec> parse_entry(const Ctx& ctx, const json& e, const std:
     double product = 1;
     for (const auto& a : axes) product *= static_cast<double>(a.second.size());
     if (product > static_cast<double>(ctx.limits().max_cells)) {
-      ctx.fail(pointer + "/sweep", "sweep", fmt::format("expand to at most {} combinations (--max-cells)",
-                                                       ctx.limits().max_cells),
-               e.at("sweep"), fmt::format(" ({:.0f} combinations)", product));
+      ctx.fail(pointer + "/sweep", "sweep",
+               fmt::format("expand to at most {} combinations (--max-cells)", ctx.limits().max_cells), e.at("sweep"),
+               fmt::format(" ({:.0f} combinations)", product));
     }
   }
   if (!is_label_template(label)) ctx.label(label, pointer + "/label");
@@ -398,8 +401,8 @@ std::vector<NoiseSpec> parse_noise(const Ctx& ctx, const json& e, const std::str
   if (e.is_array()) {
     if (e.empty()) ctx.fail(pointer, "noise stack", "hold at least one noise entry", e);
     for (std::size_t i = 0; i < e.size(); ++i) {
-      layers.push_back(parse_entry(ctx, e[i], pointer + "/" + std::to_string(i), ComponentKind::noise, registry,
-                                   false));
+      layers.push_back(
+          parse_entry(ctx, e[i], pointer + "/" + std::to_string(i), ComponentKind::noise, registry, false));
     }
   } else {
     layers.push_back(parse_entry(ctx, e, pointer, ComponentKind::noise, registry, false));
@@ -453,14 +456,16 @@ Matrix Matrix::load(const fs::path& file, const Registry& registry, const Matrix
   return from_json(read_json_file(file), file.string(), registry, limits);
 }
 
-Matrix Matrix::from_json(const json& doc, const std::string& file, const Registry& registry, const MatrixLimits& limits) {
+Matrix Matrix::from_json(const json& doc, const std::string& file, const Registry& registry,
+                         const MatrixLimits& limits) {
   const Ctx ctx(file, limits);
   if (deeper_than(doc, kMaxJsonDepth)) {
     throw ConfigError(fmt::format("{}: JSON must nest at most {} levels deep, got more", file, kMaxJsonDepth));
   }
   ctx.object(doc, "", "the matrix");
-  ctx.only(doc, "", {"$schema", "name", "description", "seed", "runs", "budget", "problems", "noise", "optimizers",
-                     "assessment", "report"});
+  ctx.only(doc, "",
+           {"$schema", "name", "description", "seed", "runs", "budget", "problems", "noise", "optimizers", "assessment",
+            "report"});
   Matrix m;
   m.source = doc;
   if (!doc.contains("name")) ctx.fail("/name", "name", "be given", nullptr);
@@ -479,7 +484,8 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
                doc.at("name"));
     }
   }
-  if (doc.contains("description")) m.description = ctx.string(doc.at("description"), "/description", "description", false);
+  if (doc.contains("description"))
+    m.description = ctx.string(doc.at("description"), "/description", "description", false);
   if (doc.contains("seed")) m.seed = static_cast<std::uint64_t>(ctx.integer(doc.at("seed"), "/seed", "seed", 0));
   if (!doc.contains("runs")) ctx.fail("/runs", "runs", "be given (runs per cell)", nullptr);
   m.runs = static_cast<int>(ctx.integer(doc.at("runs"), "/runs", "runs", 1, 1'000'000));
@@ -529,8 +535,8 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
           ctx.integer(a.at("selection_samples"), "/assessment/selection_samples", "selection_samples", 1, 100000));
     }
     if (a.contains("final_samples")) {
-      m.assessment.final_samples = static_cast<int>(
-          ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1, 100000));
+      m.assessment.final_samples =
+          static_cast<int>(ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1, 100000));
     }
     if (a.contains("mode")) {
       const std::string mode = ctx.string(a.at("mode"), "/assessment/mode", "mode", true);
@@ -564,14 +570,16 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
   const double cell_count = static_cast<double>(problems.size()) * static_cast<double>(noises.size()) *
                             static_cast<double>(optimizers.size());
   if (cell_count > static_cast<double>(limits.max_cells)) {
-    throw ConfigError(fmt::format("{}: the matrix must expand to at most {} cells (--max-cells), got {:.0f} ({} "
-                                  "problems x {} noise stacks x {} optimizers)",
-                                  file, limits.max_cells, cell_count, problems.size(), noises.size(), optimizers.size()));
+    throw ConfigError(
+        fmt::format("{}: the matrix must expand to at most {} cells (--max-cells), got {:.0f} ({} "
+                    "problems x {} noise stacks x {} optimizers)",
+                    file, limits.max_cells, cell_count, problems.size(), noises.size(), optimizers.size()));
   }
   if (cell_count * m.runs > static_cast<double>(limits.max_runs)) {
-    throw ConfigError(fmt::format("{}: the matrix must expand to at most {} runs (--max-runs), got {:.0f} ({:.0f} "
-                                  "cells x {} runs){}",
-                                  file, limits.max_runs, cell_count * m.runs, cell_count, m.runs, where("/runs", "")));
+    throw ConfigError(
+        fmt::format("{}: the matrix must expand to at most {} runs (--max-runs), got {:.0f} ({:.0f} "
+                    "cells x {} runs){}",
+                    file, limits.max_runs, cell_count * m.runs, cell_count, m.runs, where("/runs", "")));
   }
 
   // Instantiate every component once: its own checks run before any evaluation.
@@ -585,9 +593,10 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
     const ProblemInfo& info = infos.back();
     const bool true_mode = m.assessment.mode == AssessmentSpec::Mode::true_value;
     if (true_mode && !info.has_true_value) {
-      throw ConfigError(fmt::format("{}: assessment.mode must be auto or reevaluate for problem '{}', which has no "
-                                    "noise-free value, got \"true_value\"{}",
-                                    file, p.label, where("/assessment/mode", "")));
+      throw ConfigError(
+          fmt::format("{}: assessment.mode must be auto or reevaluate for problem '{}', which has no "
+                      "noise-free value, got \"true_value\"{}",
+                      file, p.label, where("/assessment/mode", "")));
     }
   }
   for (const auto& n : noises) {
@@ -629,8 +638,7 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
         c.optimizer = o;
         const auto b = o.budget ? o.budget : (p.budget ? p.budget : budget);
         if (!b) {
-          ctx.fail("/budget", "budget", "be given at the top level or on every problem or optimizer",
-                   nullptr);
+          ctx.fail("/budget", "budget", "be given at the top level or on every problem or optimizer", nullptr);
         }
         c.budget = *b;
         c.key = p.label + "|" + n.label + "|" + o.label;

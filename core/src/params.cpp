@@ -191,7 +191,8 @@ void render(const json& v, int depth, std::string& out, std::size_t limit) {
   if (out.size() > limit) return;
   if (!v.is_structured()) {
     std::string s = v.is_string() && v.get_ref<const std::string&>().size() > limit
-                        ? json(v.get_ref<const std::string&>().substr(0, limit)).dump(-1, ' ', false, json::error_handler_t::replace)
+                        ? json(v.get_ref<const std::string&>().substr(0, limit))
+                              .dump(-1, ' ', false, json::error_handler_t::replace)
                         : v.dump(-1, ' ', false, json::error_handler_t::replace);
     out += s;
     return;

@@ -44,9 +44,10 @@ std::string read_file(const fs::path& path) {
 
 [[noreturn]] void write_error(const fs::path& path, int err) {
   if (err == ELOOP) {
-    throw ConfigError(fmt::format("{}: is a symbolic link; noisebench does not write through links in a results or "
-                                  "report directory: remove it or choose another output directory",
-                                  path.string()));
+    throw ConfigError(
+        fmt::format("{}: is a symbolic link; noisebench does not write through links in a results or "
+                    "report directory: remove it or choose another output directory",
+                    path.string()));
   }
   if (err == EACCES || err == EROFS || err == EPERM || err == ENOSPC || err == ENAMETOOLONG || err == ENOTDIR ||
       err == EISDIR || err == EDQUOT) {
@@ -91,8 +92,12 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
     }
     return std::nullopt;
   };
-  for (const auto& [key, required] : {std::pair{"cell", true}, {"run", true}, {"seed", false}, {"evaluations", false},
-                                      {"budget", false}, {"iterations", false}}) {
+  for (const auto& [key, required] : {std::pair{"cell", true},
+                                      {"run", true},
+                                      {"seed", false},
+                                      {"evaluations", false},
+                                      {"budget", false},
+                                      {"iterations", false}}) {
     if (auto e = natural(key, required)) return e;
   }
   if (j.at("run").get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
@@ -104,7 +109,8 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
     }
   }
   for (const char* key : {"problem", "noise", "optimizer", "status", "assessment", "trace", "error"}) {
-    if (j.contains(key) && !j.at(key).is_string()) return fmt::format("{} must be a string, got {}", key, show_value(j.at(key)));
+    if (j.contains(key) && !j.at(key).is_string())
+      return fmt::format("{} must be a string, got {}", key, show_value(j.at(key)));
   }
   if (!j.contains("status")) return std::string("status must be given");
   const std::string status = j.at("status").get<std::string>();
@@ -145,7 +151,8 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
   if (cell < layout.labels.size()) {
     const auto& l = layout.labels[cell];
     for (const auto& [key, want] : {std::pair<const char*, const std::string&>{"problem", l.problem},
-                                    {"noise", l.noise}, {"optimizer", l.optimizer}}) {
+                                    {"noise", l.noise},
+                                    {"optimizer", l.optimizer}}) {
       if (!want.empty() && j.contains(key) && j.at(key).get<std::string>() != want) {
         return fmt::format("{} must be {} (cell {}'s label), got {}", key, show_value(json(want)), cell,
                            show_value(j.at(key)));
@@ -260,7 +267,8 @@ StoreLayout StoreLayout::of(const Matrix& matrix) {
 StoreLayout StoreLayout::read(const fs::path& dir) {
   std::error_code ec;
   const json cells = fs::is_regular_file(dir / "cells.json", ec) ? read_json_file(dir / "cells.json") : json(nullptr);
-  const json matrix = fs::is_regular_file(dir / "matrix.json", ec) ? read_json_file(dir / "matrix.json") : json(nullptr);
+  const json matrix =
+      fs::is_regular_file(dir / "matrix.json", ec) ? read_json_file(dir / "matrix.json") : json(nullptr);
   return from_documents(cells, matrix, (dir / "cells.json").string());
 }
 
@@ -286,7 +294,8 @@ StoreLayout StoreLayout::from_documents(const json& c, const json& m, const std:
       };
       labels.key = text(cell, "key");
       for (const auto& [part, out] : {std::pair<const char*, std::string*>{"problem", &labels.problem},
-                                      {"noise", &labels.noise}, {"optimizer", &labels.optimizer}}) {
+                                      {"noise", &labels.noise},
+                                      {"optimizer", &labels.optimizer}}) {
         if (cell.is_object() && cell.contains(part)) *out = text(cell.at(part), "label");
       }
       l.labels.push_back(std::move(labels));
@@ -318,7 +327,8 @@ StoreContents ResultsStore::check_lines(const std::string& text, const StoreLayo
     ++number;
     const std::size_t nl = text.find('\n', start);
     if (nl == std::string::npos) {
-      c.torn = BadLine{number, "incomplete last line (no newline: a run being written, or cut off)", text.substr(start)};
+      c.torn =
+          BadLine{number, "incomplete last line (no newline: a run being written, or cut off)", text.substr(start)};
       break;
     }
     const std::string_view line(text.data() + start, nl - start);
@@ -443,7 +453,8 @@ std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOp
     if (!options.skip_bad) {
       throw ConfigError(describe_bad(dir / "runs.jsonl", c) +
                         "; pass --skip-bad to read the store without them, or repair it with noisebench run MATRIX "
-                        "--out " + dir.string() + " --resume, which moves them to runs.rejected.jsonl");
+                        "--out " +
+                        dir.string() + " --resume, which moves them to runs.rejected.jsonl");
     }
     if (options.notes) {
       options.notes->push_back(fmt::format("skipped {} bad lines of {} (--skip-bad); the first: {}", c.bad.size(),
@@ -464,7 +475,8 @@ std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOp
         problem = check_trace(read_file(file));
       }
       if (!problem) continue;
-      if (++damaged == 1) first = fmt::format("{}: {} (the trace of cell {} run {})", file.string(), *problem, r.cell, r.run);
+      if (++damaged == 1)
+        first = fmt::format("{}: {} (the trace of cell {} run {})", file.string(), *problem, r.cell, r.run);
       r.trace.clear();
     }
     if (damaged > 0) {
@@ -473,14 +485,14 @@ std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOp
                                       damaged > 1 ? fmt::format(" (and {} more damaged traces)", damaged - 1) : ""));
       }
       if (options.notes) {
-        options.notes->push_back(fmt::format("left out {} missing or damaged traces (--skip-bad); the first: {}",
-                                             damaged, first));
+        options.notes->push_back(
+            fmt::format("left out {} missing or damaged traces (--skip-bad); the first: {}", damaged, first));
       }
     }
   }
   if (options.notes && c.torn) {
-    options.notes->push_back(fmt::format("{}:{}: {}: not read", (dir / "runs.jsonl").string(), c.torn->line,
-                                         c.torn->reason));
+    options.notes->push_back(
+        fmt::format("{}:{}: {}: not read", (dir / "runs.jsonl").string(), c.torn->line, c.torn->reason));
   }
   return std::move(c.runs);
 }
@@ -492,7 +504,8 @@ std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
   while (start < csv.size()) {
     ++number;
     const std::size_t nl = csv.find('\n', start);
-    if (nl == std::string_view::npos) return fmt::format("line {}: incomplete (no newline: the file was cut short)", number);
+    if (nl == std::string_view::npos)
+      return fmt::format("line {}: incomplete (no newline: the file was cut short)", number);
     std::string_view line = csv.substr(start, nl - start);
     start = nl + 1;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
@@ -557,9 +570,10 @@ StoreLock::StoreLock(const fs::path& dir, const std::string& command) {
     if (err != EWOULDBLOCK) throw Error(fmt::format("{}: cannot lock: {}", file.string(), std::strerror(err)));
     std::string holder(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
     holder = holder.substr(0, holder.find_first_not_of("0123456789"));
-    throw ConfigError(fmt::format("{}: {} refused: the store is being written by another noisebench (pid {}); wait "
-                                  "for it to finish or choose another output directory",
-                                  dir.string(), command, holder.empty() ? "unknown" : holder));
+    throw ConfigError(
+        fmt::format("{}: {} refused: the store is being written by another noisebench (pid {}); wait "
+                    "for it to finish or choose another output directory",
+                    dir.string(), command, holder.empty() ? "unknown" : holder));
   }
   const std::string pid = fmt::format("{}\n", ::getpid());
   if (::ftruncate(fd_, 0) == 0) {
@@ -594,17 +608,18 @@ void make_store_dir(const fs::path& dir) {
 
 }  // namespace
 
-ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resume, const json& manifest)
-    : dir_(dir) {
+ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resume, const json& manifest) : dir_(dir) {
   make_store_dir(dir);
   StoreLock lock(dir, resume ? "--resume" : "run");
   const bool present = exists(dir);
   if (present && !resume) {
-    throw ConfigError(fmt::format("{}: output directory already holds results; pass --resume to continue them or "
-                                  "choose another --out",
-                                  dir.string()));
+    throw ConfigError(
+        fmt::format("{}: output directory already holds results; pass --resume to continue them or "
+                    "choose another --out",
+                    dir.string()));
   }
-  for (const char* name : {"traces", "runs.jsonl", "matrix.json", "cells.json", "manifest.json", "runs.rejected.jsonl"}) {
+  for (const char* name :
+       {"traces", "runs.jsonl", "matrix.json", "cells.json", "manifest.json", "runs.rejected.jsonl"}) {
     if (fs::is_symlink(dir / name)) write_error(dir / name, ELOOP);
   }
   std::error_code ec;
@@ -618,19 +633,21 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
       try {
         old = read_json_file(stored);
       } catch (const ConfigError& e) {
-        throw ConfigError(fmt::format("{}; cannot resume: restore it from the matrix file or choose another --out",
-                                      e.what()));
+        throw ConfigError(
+            fmt::format("{}; cannot resume: restore it from the matrix file or choose another --out", e.what()));
       }
       if (old != matrix.source) {
-        throw ConfigError(fmt::format("{}: --resume refused: the stored matrix differs from the one given; resume "
-                                      "with the same matrix or choose another --out",
-                                      stored.string()));
+        throw ConfigError(
+            fmt::format("{}: --resume refused: the stored matrix differs from the one given; resume "
+                        "with the same matrix or choose another --out",
+                        stored.string()));
       }
     } else if (fs::exists(runs) && fs::file_size(runs) > 0) {
-      throw ConfigError(fmt::format("{}: --resume refused: the store holds runs but no matrix.json, so they cannot be "
-                                    "checked against the matrix given; copy the matrix the runs were made with to {} "
-                                    "and resume again, or choose another --out",
-                                    dir.string(), stored.string()));
+      throw ConfigError(
+          fmt::format("{}: --resume refused: the store holds runs but no matrix.json, so they cannot be "
+                      "checked against the matrix given; copy the matrix the runs were made with to {} "
+                      "and resume again, or choose another --out",
+                      dir.string(), stored.string()));
     }
     if (fs::exists(runs)) {
       const StoreContents c = read_store(dir, StoreLayout::of(matrix));
@@ -645,8 +662,8 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
         // both, never a line in neither.
         std::string rejected;
         for (const auto& b : moved) {
-          rejected += json{{"line", b.line}, {"reason", b.reason}, {"text", b.text}}.dump(-1, ' ', false,
-                                                                                            json::error_handler_t::replace) +
+          rejected += json{{"line", b.line}, {"reason", b.reason}, {"text", b.text}}.dump(
+                          -1, ' ', false, json::error_handler_t::replace) +
                       "\n";
         }
         const fs::path rejected_file = dir / "runs.rejected.jsonl";
@@ -678,10 +695,11 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
         std::string what = fmt::format("{} bad", c.bad.size());
         if (!c.copies.empty()) what += fmt::format(", {} duplicate", c.copies.size());
         if (c.torn) what += ", 1 incomplete";
-        notices_.push_back(fmt::format("resume: moved {} lines of {} ({}; the first: line {}: {}) to {}; the {} valid "
-                                       "records are kept and the missing runs are run again",
-                                       moved.size(), runs.string(), what, moved.front().line, moved.front().reason,
-                                       rejected_file.string(), c.runs.size()));
+        notices_.push_back(
+            fmt::format("resume: moved {} lines of {} ({}; the first: line {}: {}) to {}; the {} valid "
+                        "records are kept and the missing runs are run again",
+                        moved.size(), runs.string(), what, moved.front().line, moved.front().reason,
+                        rejected_file.string(), c.runs.size()));
       }
     }
   }
@@ -689,13 +707,22 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
   json cells = json::array();
   for (const auto& c : matrix.cells) {
     json layers = json::array();
-    for (const auto& l : c.noise.layers) layers.push_back({{"plugin", l.plugin}, {"label", l.label}, {"params", l.params}, {"swept", l.swept}});
+    for (const auto& l : c.noise.layers)
+      layers.push_back({{"plugin", l.plugin}, {"label", l.label}, {"params", l.params}, {"swept", l.swept}});
     cells.push_back({{"cell", c.index},
                      {"key", c.key},
                      {"budget", c.budget},
-                     {"problem", {{"plugin", c.problem.plugin}, {"label", c.problem.label}, {"params", c.problem.params}, {"swept", c.problem.swept}}},
+                     {"problem",
+                      {{"plugin", c.problem.plugin},
+                       {"label", c.problem.label},
+                       {"params", c.problem.params},
+                       {"swept", c.problem.swept}}},
                      {"noise", {{"label", c.noise.label}, {"layers", layers}}},
-                     {"optimizer", {{"plugin", c.optimizer.plugin}, {"label", c.optimizer.label}, {"params", c.optimizer.params}, {"swept", c.optimizer.swept}}}});
+                     {"optimizer",
+                      {{"plugin", c.optimizer.plugin},
+                       {"label", c.optimizer.label},
+                       {"params", c.optimizer.params},
+                       {"swept", c.optimizer.swept}}}});
   }
   write_file_atomically(dir / "cells.json", json{{"runs", matrix.runs}, {"cells", cells}}.dump(1) + "\n");
   if (!present || !fs::exists(dir / "manifest.json")) {

@@ -3,9 +3,7 @@
 
 namespace noisebench {
 
-std::string_view to_string(Sense sense) noexcept {
-  return sense == Sense::minimize ? "minimize" : "maximize";
-}
+std::string_view to_string(Sense sense) noexcept { return sense == Sense::minimize ? "minimize" : "maximize"; }
 
 const char* to_string(ComponentKind kind) noexcept {
   switch (kind) {

@@ -96,7 +96,8 @@ noisebench::Schema schema() {
   using noisebench::Param;
   noisebench::Schema s;
   s.add(Param::integer("dimension", 10, "number of variables").at_least(1).at_most(1000));
-  s.add(Param::number("condition", 1e6, "ratio of the largest to the smallest axis weight").at_least(1.0).at_most(1e12));
+  s.add(
+      Param::number("condition", 1e6, "ratio of the largest to the smallest axis weight").at_least(1.0).at_most(1e12));
   s.add(Param::integer("seed", 1, "seed of the rotation and the shift (the instance)").at_least(0));
   return s;
 }

@@ -102,7 +102,8 @@ std::vector<double> delta_grid(const AnytimeOptions& o) {
   std::vector<double> out;
   // Integer steps so that 10^-8 is exactly the last target, as in COCO.
   const long steps = std::lround((o.from_exponent - o.to_exponent) * o.per_decade);
-  for (long k = 0; k <= steps; ++k) out.push_back(std::pow(10.0, o.from_exponent - static_cast<double>(k) / o.per_decade));
+  for (long k = 0; k <= steps; ++k)
+    out.push_back(std::pow(10.0, o.from_exponent - static_cast<double>(k) / o.per_decade));
   return out;
 }
 
@@ -136,8 +137,10 @@ std::optional<std::int64_t> hitting_time(const RunCurve& c, double target, Sense
   std::size_t lo = 0, hi = c.best.size() - 1;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (reached(c.best[mid])) hi = mid;
-    else lo = mid + 1;
+    if (reached(c.best[mid]))
+      hi = mid;
+    else
+      lo = mid + 1;
   }
   return c.evaluations[lo];
 }

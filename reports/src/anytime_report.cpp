@@ -151,7 +151,8 @@ AnytimeContent build_anytime(const ResultsData& data, const AnytimeOptions& opti
       const RunRecord& r = *jobs[j].run;
       const ProblemView& p = a.problems[v.problem];
       const bool ok = r.status == "ok";
-      v.curves[slot[j]] = make_curve(ok ? data.trace(r) : std::vector<TracePoint>{}, r.evaluations, p.sense, ok, p.proxy);
+      v.curves[slot[j]] =
+          make_curve(ok ? data.trace(r) : std::vector<TracePoint>{}, r.evaluations, p.sense, ok, p.proxy);
     }
   };
   std::vector<std::thread> pool;
@@ -196,7 +197,8 @@ AnytimeContent build_anytime(const ResultsData& data, const AnytimeOptions& opti
       if (ps.size() < 2) return;  // a group of one problem is that problem's own view
       bool precision = true;
       for (auto k : ps) precision = precision && a.problems[k].optimum.has_value() && !a.problems[k].proxy;
-      a.groups.push_back({std::move(id) + id_suffix, std::move(title) + suffix, std::move(kind), std::move(ps), precision});
+      a.groups.push_back(
+          {std::move(id) + id_suffix, std::move(title) + suffix, std::move(kind), std::move(ps), precision});
     };
     add("all", "all problems", "all", members);
     if (dims.size() > 1) {
@@ -220,7 +222,8 @@ AnytimeContent build_anytime(const ResultsData& data, const AnytimeOptions& opti
           for (auto k : ps) {
             if (a.problems[k].dimension == d) pd.push_back(k);
           }
-          add(fmt::format("bbob_{}_dim{}", slug(g), d), fmt::format("bbob {} functions, dimension {}", g, d), "bbob", pd);
+          add(fmt::format("bbob_{}_dim{}", slug(g), d), fmt::format("bbob {} functions, dimension {}", g, d), "bbob",
+              pd);
         }
       }
     }

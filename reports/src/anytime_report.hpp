@@ -17,7 +17,7 @@ namespace noisebench::reports::detail {
 /// text cells (the best of a row marked), written as Markdown, LaTeX, CSV, HTML.
 struct TextTable {
   std::string id, title, note;
-  std::vector<std::string> head;                ///< first entry: the row label's heading
+  std::vector<std::string> head;  ///< first entry: the row label's heading
   struct Cell {
     std::string text;
     bool best = false;
@@ -27,7 +27,7 @@ struct TextTable {
     std::vector<Cell> cells;
   };
   std::vector<Row> rows;
-  std::string csv;                              ///< the machine-readable form (own columns)
+  std::string csv;  ///< the machine-readable form (own columns)
 };
 
 std::string to_markdown(const TextTable& t);
@@ -40,37 +40,37 @@ struct ProblemView {
   int dimension = 0;
   Sense sense = Sense::minimize;
   std::optional<double> optimum;
-  bool proxy = false;                  ///< believed values stand in for noise-free ones
-  bool delta = true;                   ///< targets are f_opt + delta-f (false: absolute)
-  std::vector<double> targets;         ///< target values, easiest first
-  std::vector<double> target_labels;   ///< delta-f (or the absolute value)
+  bool proxy = false;                 ///< believed values stand in for noise-free ones
+  bool delta = true;                  ///< targets are f_opt + delta-f (false: absolute)
+  std::vector<double> targets;        ///< target values, easiest first
+  std::vector<double> target_labels;  ///< delta-f (or the absolute value)
   std::string bbob_group;
-  std::vector<std::size_t> cells;      ///< indices into AnytimeContent::cells
+  std::vector<std::size_t> cells;  ///< indices into AnytimeContent::cells
 };
 
 /// One cell's runs and ERT per target of its problem.
 struct CellView {
   const CellInfo* cell = nullptr;
-  std::size_t problem = 0;             ///< index into AnytimeContent::problems
-  std::vector<RunCurve> curves;        ///< every recorded run (failed ones too)
-  std::vector<ErtEstimate> ert;        ///< per target of the problem
+  std::size_t problem = 0;       ///< index into AnytimeContent::problems
+  std::vector<RunCurve> curves;  ///< every recorded run (failed ones too)
+  std::vector<ErtEstimate> ert;  ///< per target of the problem
 };
 
 /// A set of problems viewed together.
 struct Group {
-  std::string id, title, kind;         ///< kind: problem, all, dimension, bbob
+  std::string id, title, kind;  ///< kind: problem, all, dimension, bbob
   std::vector<std::size_t> problems;
-  bool pooled_precision = false;       ///< fixed-budget values are f - f_opt (else raw values of one problem)
+  bool pooled_precision = false;  ///< fixed-budget values are f - f_opt (else raw values of one problem)
 };
 
 struct AnytimeContent {
   AnytimeOptions options;
-  std::vector<std::string> optimizers; ///< labels in matrix order
+  std::vector<std::string> optimizers;  ///< labels in matrix order
   std::vector<ProblemView> problems;
   std::vector<CellView> cells;
   std::vector<Group> groups;
-  std::vector<TextTable> tables;       ///< ERT tables, then fixed-budget tables
-  std::vector<Figure> figures;         ///< ecdf_*, fixed_budget_*
+  std::vector<TextTable> tables;  ///< ERT tables, then fixed-budget tables
+  std::vector<Figure> figures;    ///< ecdf_*, fixed_budget_*
   std::vector<std::string> notes;
 };
 

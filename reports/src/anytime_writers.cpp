@@ -21,7 +21,8 @@ namespace {
 constexpr int kEcdfPoints = 160;
 
 std::string target_text(const ProblemView& p, std::size_t k) {
-  return p.delta ? fmt::format("\u0394f = {}", num(p.target_labels[k], 3)) : fmt::format("f = {}", num(p.targets[k], 6));
+  return p.delta ? fmt::format("\u0394f = {}", num(p.target_labels[k], 3))
+                 : fmt::format("f = {}", num(p.targets[k], 6));
 }
 
 std::string ert_text(const ErtEstimate& e) {
@@ -53,9 +54,7 @@ const char* kErtNote =
     "seed); successes/runs. A target counts as hit when the noise-free value of a reported recommendation reaches it. "
     "Bold: the smallest ERT of the row.";
 
-std::string csv_header() {
-  return "problem,noise,target,delta_f,optimizer,cell,runs,successes,ert,ert_q10,ert_q90\n";
-}
+std::string csv_header() { return "problem,noise,target,delta_f,optimizer,cell,runs,successes,ert,ert_q10,ert_q90\n"; }
 
 std::string csv_line(const ProblemView& p, std::size_t k, const CellView& v) {
   const auto& e = v.ert[k];
@@ -97,8 +96,9 @@ TextTable ert_overview(const AnytimeContent& a, const std::string& noise, bool s
   t.title = several_noises ? "ERT overview: " + noise : "ERT overview";
   t.head.push_back("problem, target");
   for (const auto& o : a.optimizers) t.head.push_back(o);
-  t.note = std::string(kErtNote) + " Rows: each problem at the delta-f targets nearest to 10^1, 10^-1, ..., 10^-7 "
-                                   "(or at most five of its absolute targets); every target is in the problem's own table.";
+  t.note = std::string(kErtNote) +
+           " Rows: each problem at the delta-f targets nearest to 10^1, 10^-1, ..., 10^-7 "
+           "(or at most five of its absolute targets); every target is in the problem's own table.";
   t.csv = csv_header();
   for (const auto& p : a.problems) {
     if (p.noise != noise) continue;
@@ -194,10 +194,12 @@ TextTable fixed_budget_table(const AnytimeContent& a, const Group& g) {
     for (const auto& o : a.optimizers) {
       const auto v = values_at(a, g, o, b);
       const double med = quantile(v, 0.5), q1 = quantile(v, 0.25), q3 = quantile(v, 0.75);
-      row.cells.push_back({v.empty() ? std::string() : fmt::format("{} [{}, {}]", num(med, 3), num(q1, 3), num(q3, 3)), false});
+      row.cells.push_back(
+          {v.empty() ? std::string() : fmt::format("{} [{}, {}]", num(med, 3), num(q1, 3), num(q3, 3)), false});
       meds.push_back(med);
       if (!v.empty()) {
-        t.csv += fmt::format("{},{},{},{},{},{},{}\n", csv_field(g.id), b, csv_field(o), v.size(), full(med), full(q1), full(q3));
+        t.csv += fmt::format("{},{},{},{},{},{},{}\n", csv_field(g.id), b, csv_field(o), v.size(), full(med), full(q1),
+                             full(q3));
       }
     }
     double best = NAN;
@@ -298,9 +300,10 @@ Figure ecdf_figure(const AnytimeContent& a, const Group& g, const fs::path& dir,
     text += fmt::format("{}# optimizer: {} ({} pairs)\n", block > 0 ? "\n\n" : "", name, r.size());
     for (const auto& pt : ecdf(r, grid)) text += fmt::format("{} {}\n", full(pt.x), full(pt.fraction));
     const bool ref = name == "best of all";
-    spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with steps lw {} {} title {}", block, ref ? 7 : 2,
-                                       ref ? std::string("lc rgb '#d0d0d0'") : fmt::format("lc {}", block + (curves.size() > 1 ? 0 : 1)),
-                                       gp_quote(name)));
+    spec.clauses.push_back(
+        fmt::format("DATA index {} using 1:2 with steps lw {} {} title {}", block, ref ? 7 : 2,
+                    ref ? std::string("lc rgb '#d0d0d0'") : fmt::format("lc {}", block + (curves.size() > 1 ? 0 : 1)),
+                    gp_quote(name)));
     ++block;
   }
   any = block > 0;
@@ -313,7 +316,10 @@ Figure ecdf_figure(const AnytimeContent& a, const Group& g, const fs::path& dir,
       "evaluations on the x axis{}, over {} problem{} and {} targets, failed runs counted as never reaching; one "
       "curve per optimizer{}.",
       per_dim ? " (divided by the problem's dimension)" : "", g.problems.size(), g.problems.size() == 1 ? "" : "s",
-      targets, curves.size() > 1 ? "; wide grey: best of all (per problem and target, the runs of the optimizer with the smallest ERT there)" : "");
+      targets,
+      curves.size() > 1
+          ? "; wide grey: best of all (per problem and target, the runs of the optimizer with the smallest ERT there)"
+          : "");
   return f;
 }
 
@@ -324,8 +330,10 @@ Figure fixed_budget_figure(const AnytimeContent& a, const Group& g, const fs::pa
   spec.title = "fixed budget: " + g.title;
   spec.xlabel = "evaluations";
   spec.ylabel = fixed_budget_quantity(a, g);
-  spec.setup = {"set logscale x", "set format x '%g'", "set key outside right top", "set offsets graph 0.03, graph 0.03, 0, 0"};
-  std::string text = fmt::format("# {}\n# columns: evaluations median q25 q75 n; one block per optimizer\n", spec.title);
+  spec.setup = {"set logscale x", "set format x '%g'", "set key outside right top",
+                "set offsets graph 0.03, graph 0.03, 0, 0"};
+  std::string text =
+      fmt::format("# {}\n# columns: evaluations median q25 q75 n; one block per optimizer\n", spec.title);
   const auto budgets = budgets_of(a, g);
   std::vector<double> all;
   int block = 0;
@@ -348,10 +356,11 @@ Figure fixed_budget_figure(const AnytimeContent& a, const Group& g, const fs::pa
   spec.logy = spans_decades(all);
   Figure f = write_plot(dir, spec, text, o, png);
   f.kind = "fixed_budget";
-  f.caption = fmt::format("Median (points) and interquartile range (bars) of the {} after the given evaluations, over "
-                          "the successful runs{}{}.",
-                          fixed_budget_quantity(a, g), g.problems.size() > 1 ? " of every problem of the group" : "",
-                          spec.logy ? "; log scale" : "");
+  f.caption = fmt::format(
+      "Median (points) and interquartile range (bars) of the {} after the given evaluations, over "
+      "the successful runs{}{}.",
+      fixed_budget_quantity(a, g), g.problems.size() > 1 ? " of every problem of the group" : "",
+      spec.logy ? "; log scale" : "");
   return f;
 }
 
@@ -392,15 +401,16 @@ std::string to_latex(const TextTable& t) {
   s += " \\\\\n\\midrule\n";
   auto tex = [](std::string x) {
     x = latex_escape(x);
-    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
-             {"\u221e", "$\\infty$"}, {"\u0394", "$\\Delta$"}}) {
+    for (const auto& [from, to] :
+         std::vector<std::pair<std::string, std::string>>{{"\u221e", "$\\infty$"}, {"\u0394", "$\\Delta$"}}) {
       for (std::size_t pos; (pos = x.find(from)) != std::string::npos;) x.replace(pos, from.size(), to);
     }
     return x;
   };
   for (const auto& r : t.rows) {
     s += tex(r.label);
-    for (const auto& c : r.cells) s += " & " + (c.best && !c.text.empty() ? "\\textbf{" + tex(c.text) + "}" : tex(c.text));
+    for (const auto& c : r.cells)
+      s += " & " + (c.best && !c.text.empty() ? "\\textbf{" + tex(c.text) + "}" : tex(c.text));
     s += " \\\\\n";
   }
   return s + "\\bottomrule\n\\end{tabular}\n\\par\\smallskip{\\footnotesize " + tex(t.note) + "}\n\\end{table}\n";
@@ -412,10 +422,14 @@ std::string to_html(const TextTable& t) {
   s += "</tr></thead>\n<tbody>\n";
   for (const auto& r : t.rows) {
     s += "<tr><th>" + html_escape(r.label) + "</th>" +
-         row_cells(r, [](const TextTable::Cell& c) {
-           const std::string x = html_escape(c.text);
-           return "<td>" + (c.best && !x.empty() ? "<strong>" + x + "</strong>" : x) + "</td>";
-         }, "") + "</tr>\n";
+         row_cells(
+             r,
+             [](const TextTable::Cell& c) {
+               const std::string x = html_escape(c.text);
+               return "<td>" + (c.best && !x.empty() ? "<strong>" + x + "</strong>" : x) + "</td>";
+             },
+             "") +
+         "</tr>\n";
   }
   return s + "</tbody>\n</table>\n<p class=\"note\">" + html_escape(t.note) + "</p>\n";
 }
@@ -436,9 +450,10 @@ void write_anytime(AnytimeContent& a, const fs::path& report_dir, const FigureOp
     a.tables.push_back(fixed_budget_table(a, g));
   }
   if (!skipped.empty()) {
-    a.notes.push_back(fmt::format("fixed-budget views of groups whose problems have no known optimum are left out "
-                                  "(values of different problems do not pool): {}",
-                                  fmt::join(skipped, ", ")));
+    a.notes.push_back(
+        fmt::format("fixed-budget views of groups whose problems have no known optimum are left out "
+                    "(values of different problems do not pool): {}",
+                    fmt::join(skipped, ", ")));
   }
   for (const auto& t : a.tables) {
     write_text(report_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));

@@ -112,7 +112,8 @@ void find_extras(ResultsData& d) {
     const bool in_trajectories = rel.begin()->string() == "trajectories";
     const json doc = read_optional_json(d.dir / rel);
     if (doc.is_null()) {
-      if (trajectory_name || in_trajectories) d.notes.push_back(fmt::format("{}: not valid JSON, skipped", rel.string()));
+      if (trajectory_name || in_trajectories)
+        d.notes.push_back(fmt::format("{}: not valid JSON, skipped", rel.string()));
       continue;
     }
     if (doc.is_object() && doc.contains("benchmarks") && doc["benchmarks"].is_array() && doc.contains("context")) {
@@ -186,9 +187,12 @@ Trajectory parse_trajectory(const json& doc) {
   if (!doc.is_object()) throw std::runtime_error("top level must be an object");
   if (doc.contains("arena")) {
     const json& a = doc.at("arena");
-    if (a.is_array()) t.arena = parse_points(a);
-    else if (a.contains("polygon")) t.arena = parse_points(a.at("polygon"));
-    else if (a.contains("vertices")) t.arena = parse_points(a.at("vertices"));
+    if (a.is_array())
+      t.arena = parse_points(a);
+    else if (a.contains("polygon"))
+      t.arena = parse_points(a.at("polygon"));
+    else if (a.contains("vertices"))
+      t.arena = parse_points(a.at("vertices"));
     else if (a.contains("walls")) {
       // docs/khepera.md: walls [[ax, ay, bx, by], ...] in order around the arena.
       for (const auto& w : a.at("walls")) t.arena.emplace_back(w.at(0).get<double>(), w.at(1).get<double>());
@@ -208,8 +212,10 @@ Trajectory parse_trajectory(const json& doc) {
   }
   if (!doc.contains("robots") || !doc.at("robots").is_array()) throw std::runtime_error("no \"robots\" array");
   for (const auto& r : doc.at("robots")) {
-    if (r.is_object() && r.contains("path")) t.robots.push_back(parse_points(r.at("path")));
-    else t.robots.push_back(parse_points(r));
+    if (r.is_object() && r.contains("path"))
+      t.robots.push_back(parse_points(r.at("path")));
+    else
+      t.robots.push_back(parse_points(r));
     t.roles.push_back(r.is_object() && r.contains("role") && r["role"].is_string() ? r["role"].get<std::string>() : "");
   }
   if (t.robots.empty()) throw std::runtime_error("\"robots\" is empty");

@@ -47,7 +47,8 @@ std::vector<fs::path> export_csv(const ResultsData& data, const fs::path& out) {
   runs += ",run,seed,status,evaluations,budget,iterations,value,believed,population_mean,assessment,wall_s,error\n";
   std::string traces = "cell,run,iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
   for (const auto& r : data.runs) {
-    const CellInfo* ci = r.cell < data.cells.size() && data.cells[r.cell].index == r.cell ? &data.cells[r.cell] : nullptr;
+    const CellInfo* ci =
+        r.cell < data.cells.size() && data.cells[r.cell].index == r.cell ? &data.cells[r.cell] : nullptr;
     runs += fmt::format("{},{},{},{}", r.cell, detail::csv_field(r.problem), detail::csv_field(r.noise),
                         detail::csv_field(r.optimizer));
     for (const auto& k : swept) {

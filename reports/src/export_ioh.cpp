@@ -59,8 +59,10 @@ std::string dat_block(const ResultsData& data, const RunRecord& r, const CellInf
     if (!std::isnan(best) && !better(c.sense, y, best)) continue;
     best = y;
     const std::int64_t e = std::max<std::int64_t>(1, p.evaluations);
-    if (!rows.empty() && rows.back().first >= e) rows.back().second = y;
-    else rows.emplace_back(e, y);
+    if (!rows.empty() && rows.back().first >= e)
+      rows.back().second = y;
+    else
+      rows.emplace_back(e, y);
   }
   if (std::isnan(final_y)) final_y = r.value;  // no trace: the assessed value is all there is
   // The last row is the run's final evaluation count, as IOHanalyzer expects,
@@ -135,23 +137,26 @@ std::vector<fs::path> export_iohprofiler(const ResultsData& data, const fs::path
       if (r->status != "ok" || !std::isfinite(r->value)) continue;
       double final_y = NAN;
       text += dat_block(data, *r, c, final_y);
-      (*scenario)["runs"].push_back(
-          {{"instance", 1},
-           {"evals", r->evaluations},
-           {"best", {{"evals", r->evaluations}, {"y", std::isfinite(final_y) ? json(final_y) : json(nullptr)}, {"x", r->recommendation}}},
-           {"assessed_value", r->value}});
+      (*scenario)["runs"].push_back({{"instance", 1},
+                                     {"evals", r->evaluations},
+                                     {"best",
+                                      {{"evals", r->evaluations},
+                                       {"y", std::isfinite(final_y) ? json(final_y) : json(nullptr)},
+                                       {"x", r->recommendation}}},
+                                     {"assessed_value", r->value}});
     }
   }
 
   std::vector<fs::path> files;
   for (const auto& [key, meta] : metas) {
     const auto& [folder, id] = key;
-    const fs::path json_file = fs::path(folder) / fmt::format("IOHprofiler_f{}_{}.json", id, meta["function_name"].get<std::string>());
+    const fs::path json_file =
+        fs::path(folder) / fmt::format("IOHprofiler_f{}_{}.json", id, meta["function_name"].get<std::string>());
     detail::write_text(out / json_file, meta.dump(1, '\t') + "\n");
     files.push_back(json_file);
     for (const auto& [dim, text] : dats[key]) {
       const fs::path dat = fs::path(folder) / fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", id,
-                                                           meta["function_name"].get<std::string>(), id, dim);
+                                                          meta["function_name"].get<std::string>(), id, dim);
       detail::write_text(out / dat, text);
       files.push_back(dat);
     }

@@ -10,11 +10,11 @@ namespace noisebench::reports::detail {
 
 /// What a figure's script says, besides the common preamble.
 struct PlotSpec {
-  std::string id;                   ///< file stem
+  std::string id;  ///< file stem
   std::string title, xlabel, ylabel;
   bool logy = false;
-  std::vector<std::string> setup;   ///< extra gnuplot commands before `plot`
-  std::vector<std::string> clauses; ///< plot clauses; "DATA" stands for the data file's name
+  std::vector<std::string> setup;    ///< extra gnuplot commands before `plot`
+  std::vector<std::string> clauses;  ///< plot clauses; "DATA" stands for the data file's name
 };
 
 /// A gnuplot single-quoted string literal.

@@ -43,7 +43,8 @@ struct Pair {
 std::vector<Pair> pairs_of(const ResultsData& data) {
   std::vector<Pair> out;
   for (const auto& c : data.cells) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const Pair& p) { return p.problem == c.problem && p.noise == c.noise; });
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const Pair& p) { return p.problem == c.problem && p.noise == c.noise; });
     if (it == out.end()) {
       out.push_back({c.problem, c.noise, {}, {}});
       it = out.end() - 1;
@@ -119,7 +120,8 @@ void convergence(const std::vector<Traces>& per_cell, const Pair& pair, const fs
   spec.title = "convergence: " + pair_title(pair);
   spec.xlabel = "evaluations";
   spec.ylabel = any_true ? "noise-free value of the recommendation" : "believed value of the recommendation";
-  std::string text = fmt::format("# {}\n# columns: evaluations median q25 q75 runs; one block per optimizer\n", spec.title);
+  std::string text =
+      fmt::format("# {}\n# columns: evaluations median q25 q75 runs; one block per optimizer\n", spec.title);
   std::vector<double> all;
   int block = 0;
   for (std::size_t k = 0; k < pair.cells.size(); ++k) {
@@ -128,7 +130,8 @@ void convergence(const std::vector<Traces>& per_cell, const Pair& pair, const fs
     text += fmt::format("\n\n# optimizer: {}\n", pair.cells[k]->optimizer) + body;
     const int lc = block + 1;
     spec.clauses.push_back(fmt::format(
-        "DATA index {} using 1:3:4 with filledcurves fillstyle transparent solid 0.2 noborder lc {} notitle", block, lc));
+        "DATA index {} using 1:3:4 with filledcurves fillstyle transparent solid 0.2 noborder lc {} notitle", block,
+        lc));
     spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with lines lw 2 lc {} title {}", block, lc,
                                        gp_quote(pair.cells[k]->optimizer)));
     ++block;
@@ -139,10 +142,11 @@ void convergence(const std::vector<Traces>& per_cell, const Pair& pair, const fs
   spec.logy = detail::spans_decades(all);
   Figure f = detail::write_plot(dir, spec, text, o, png);
   f.kind = "convergence";
-  f.caption = fmt::format(
-      "{} against evaluations: median (line) and interquartile range (band) over the successful runs{}.",
-      any_true ? "Noise-free value of the recommendation" : "Believed value of the recommendation (no noise-free value)",
-      spec.logy ? "; log scale" : "");
+  f.caption =
+      fmt::format("{} against evaluations: median (line) and interquartile range (band) over the successful runs{}.",
+                  any_true ? "Noise-free value of the recommendation"
+                           : "Believed value of the recommendation (no noise-free value)",
+                  spec.logy ? "; log scale" : "");
   out.push_back(std::move(f));
 }
 
@@ -175,8 +179,8 @@ void population(const std::vector<Traces>& per_cell, const Pair& pair, const fs:
       all.push_back(mean);
       text += fmt::format("{} {} {} {}\n", it, full(mean), full(sd), v.size());
     }
-    spec.clauses.push_back(
-        fmt::format("DATA index {} using 1:2 with lines lw 2 lc {} title {}", block, block + 1, gp_quote(c->optimizer)));
+    spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with lines lw 2 lc {} title {}", block, block + 1,
+                                       gp_quote(c->optimizer)));
     ++block;
   }
   if (block == 0) return;
@@ -212,13 +216,13 @@ void final_bars(const ComparisonTable& t, const fs::path& dir, const FigureOptio
     text += "\n";
   }
   if (all.empty()) return;
-  spec.setup = {"set style data histograms", "set style histogram errorbars gap 2 lw 1",
-                "set style fill solid 0.6 border -1", "set boxwidth 0.9", "set xtics rotate by -30 left",
-                "set grid noxtics ytics"};
+  spec.setup = {"set style data histograms",          "set style histogram errorbars gap 2 lw 1",
+                "set style fill solid 0.6 border -1", "set boxwidth 0.9",
+                "set xtics rotate by -30 left",       "set grid noxtics ytics"};
   for (std::size_t k = 0; k < t.columns.size(); ++k) {
     const std::size_t col = 2 + 2 * k;
-    spec.clauses.push_back(fmt::format("DATA using {}:{}{} title {}", col, col + 1, k == 0 ? ":xtic(1)" : "",
-                                       gp_quote(t.columns[k])));
+    spec.clauses.push_back(
+        fmt::format("DATA using {}:{}{} title {}", col, col + 1, k == 0 ? ":xtic(1)" : "", gp_quote(t.columns[k])));
   }
   spec.logy = detail::spans_decades(all);
   Figure f = detail::write_plot(dir, spec, text, o, png);
@@ -244,8 +248,8 @@ void trajectory(const Trajectory& tr, std::size_t k, const fs::path& dir, const 
     return block++;
   };
   if (!tr.arena.empty()) {
-    spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with lines lw 2 lc rgb 'black' title 'arena'",
-                                       add_block(tr.arena, true)));
+    spec.clauses.push_back(
+        fmt::format("DATA index {} using 1:2 with lines lw 2 lc rgb 'black' title 'arena'", add_block(tr.arena, true)));
   }
   for (std::size_t i = 0; i < tr.obstacles.size(); ++i) {
     spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with filledcurves closed fc rgb 'gray' {}",
@@ -256,7 +260,8 @@ void trajectory(const Trajectory& tr, std::size_t k, const fs::path& dir, const 
     const std::string role = i < tr.roles.size() && !tr.roles[i].empty() ? " (" + tr.roles[i] + ")" : std::string();
     spec.clauses.push_back(fmt::format("DATA index {} using 1:2 with lines lw 1.5 lc {} title {}", b, i + 1,
                                        gp_quote(fmt::format("robot {}{}", i + 1, role))));
-    spec.clauses.push_back(fmt::format("DATA index {} every ::0::0 using 1:2 with points pt 7 ps 1 lc {} notitle", b, i + 1));
+    spec.clauses.push_back(
+        fmt::format("DATA index {} every ::0::0 using 1:2 with points pt 7 ps 1 lc {} notitle", b, i + 1));
   }
   Figure f = detail::write_plot(dir, spec, text, o, png);
   f.kind = "trajectory";
@@ -321,8 +326,8 @@ void render_figures(std::vector<Figure>& figs, const fs::path& dir, const Figure
   }
   for (int rc : rcs) {
     if (rc == 127 || rc == 126) {
-      notes.push_back(fmt::format("figures not rendered: {} could not be run; data and scripts are in figures/",
-                                  o.gnuplot));
+      notes.push_back(
+          fmt::format("figures not rendered: {} could not be run; data and scripts are in figures/", o.gnuplot));
       return;
     }
   }

@@ -43,7 +43,7 @@ std::string overview_line(const ReportContent& c) {
 }  // namespace detail
 
 AnytimeOptions resolve_anytime_options(const nlohmann::json& matrix, const std::string& file,
-                                      const AnytimeOverrides& o) {
+                                       const AnytimeOverrides& o) {
   AnytimeOptions a;
   if (matrix.is_object() && matrix.contains("report")) a = parse_anytime_options(matrix.at("report"), file, a);
   if (o.per_decade) a.per_decade = *o.per_decade;
@@ -72,8 +72,10 @@ ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir,
   c.timing = timing_rows(data);
 
   for (const auto& r : data.runs) {
-    if (r.status == "ok" && std::isfinite(r.value)) ++c.runs_ok;
-    else c.failures.push_back(&r);
+    if (r.status == "ok" && std::isfinite(r.value))
+      ++c.runs_ok;
+    else
+      c.failures.push_back(&r);
   }
   for (const auto& cell : data.cells) {
     detail::IncompleteCell ic{&cell, 0, 0, data.runs_expected};

@@ -8,7 +8,8 @@ namespace noisebench::reports::detail {
 
 namespace {
 
-constexpr const char* kStyle = R"(body{font-family:Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+constexpr const char* kStyle =
+    R"(body{font-family:Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
 table{border-collapse:collapse;margin:.8em 0;font-size:.92em}
 th,td{padding:.25em .7em;text-align:right;border-top:1px solid #ddd}
@@ -85,13 +86,15 @@ const Figure* find_figure(const ReportContent& c, const std::string& id) {
 std::string targets_text(const AnytimeContent& a) {
   const auto& o = a.options;
   std::string s = o.absolute.empty()
-                      ? fmt::format("Targets: f_opt + \u0394f (f_opt - \u0394f when maximising) with \u0394f from 10^{} "
-                                    "down to 10^{}, {} per decade.",
-                                    o.from_exponent, o.to_exponent, o.per_decade)
+                      ? fmt::format(
+                            "Targets: f_opt + \u0394f (f_opt - \u0394f when maximising) with \u0394f from 10^{} "
+                            "down to 10^{}, {} per decade.",
+                            o.from_exponent, o.to_exponent, o.per_decade)
                       : fmt::format("Targets: the absolute values {}.", fmt::join(o.absolute, ", "));
-  return s + " A run hits a target at the first evaluation count at which the noise-free value of a recommendation "
-             "it reported reaches it (never a noisy value): under noise the optimizer need not know it hit, and its "
-             "final recommendation may be worse.";
+  return s +
+         " A run hits a target at the first evaluation count at which the noise-free value of a recommendation "
+         "it reported reaches it (never a noisy value): under noise the optimizer need not know it hit, and its "
+         "final recommendation may be worse.";
 }
 
 std::string anytime_html(const ReportContent& c) {
@@ -118,7 +121,9 @@ std::string anytime_html(const ReportContent& c) {
   for (const auto& g : a.groups) {
     const std::string id = "fixed_budget_" + g.id;
     for (const auto& t : a.tables) {
-      if (t.id == id) s += "<h3 id=\"table-" + html_escape(t.id) + "\">" + html_escape(t.title) + "</h3>\n" + to_html(t) + file_links_html(t.id);
+      if (t.id == id)
+        s += "<h3 id=\"table-" + html_escape(t.id) + "\">" + html_escape(t.title) + "</h3>\n" + to_html(t) +
+             file_links_html(t.id);
     }
     if (const Figure* f = find_figure(c, id)) s += figure_html(*f);
   }
@@ -135,7 +140,8 @@ std::string anytime_markdown(const ReportContent& c) {
   }
   s += "\nERT per problem:";
   for (const auto& t : a.tables) {
-    if (t.id.rfind("ert_", 0) == 0 && t.id.rfind("ert_overview", 0) != 0) s += fmt::format(" [{}](tables/{}.md)", t.title, t.id);
+    if (t.id.rfind("ert_", 0) == 0 && t.id.rfind("ert_overview", 0) != 0)
+      s += fmt::format(" [{}](tables/{}.md)", t.title, t.id);
   }
   s += "\n\n## Runtime ECDFs\n";
   for (const auto& g : a.groups) {
@@ -158,7 +164,8 @@ std::string render_html(const ReportContent& c) {
   const ResultsData& d = *c.data;
   const std::string name = d.matrix.is_object() ? d.matrix.value("name", std::string("matrix")) : "matrix";
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  s += "<title>noisebench report: " + html_escape(name) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n";
+  s += "<title>noisebench report: " + html_escape(name) + "</title>\n<style>\n" + kStyle +
+       "\n</style>\n</head>\n<body>\n";
   s += "<h1>noisebench report: " + html_escape(name) + "</h1>\n";
   if (d.matrix.is_object() && d.matrix.contains("description") && d.matrix["description"].is_string()) {
     s += "<p>" + html_escape(d.matrix["description"].get<std::string>()) + "</p>\n";
@@ -166,7 +173,8 @@ std::string render_html(const ReportContent& c) {
   s += "<p>" + html_escape(overview_line(c)) + ".</p>\n<table>\n";
   for (const char* key : {"noisebench_version", "git_commit", "build_type", "host", "start_time"}) {
     const std::string v = manifest_value(d, key);
-    if (!v.empty()) s += fmt::format("<tr><th class=\"text\">{}</th><td class=\"text\">{}</td></tr>\n", key, html_escape(v));
+    if (!v.empty())
+      s += fmt::format("<tr><th class=\"text\">{}</th><td class=\"text\">{}</td></tr>\n", key, html_escape(v));
   }
   s += "</table>\n<p class=\"links\">Contents: <a href=\"#tables\">tables</a> <a href=\"#ranks\">ranks</a> "
        "<a href=\"#figures\">figures</a> <a href=\"#ert\">ERT</a> <a href=\"#ecdf\">runtime ECDFs</a> "
@@ -205,7 +213,8 @@ std::string render_html(const ReportContent& c) {
 
   if (!c.timing.empty()) {
     s += "<h2 id=\"timing\">Timing</h2>\n" + timing_html(c.timing) +
-         "<p class=\"links\">Also as <a href=\"tables/timing.md\">Markdown</a> <a href=\"tables/timing.csv\">CSV</a></p>\n";
+         "<p class=\"links\">Also as <a href=\"tables/timing.md\">Markdown</a> <a "
+         "href=\"tables/timing.csv\">CSV</a></p>\n";
   }
 
   s += "<h2 id=\"failures\">Failed runs</h2>\n";
@@ -277,7 +286,8 @@ std::string render_markdown(const ReportContent& c) {
   s += anytime_markdown(c);
   if (!c.timing.empty()) s += "\n## Timing\n\n" + timing_markdown(c.timing);
   s += "\n## Failed runs\n\n";
-  if (c.failures.empty()) s += "None.\n";
+  if (c.failures.empty())
+    s += "None.\n";
   else {
     s += "| cell | problem | noise | optimizer | run | seed | status | message |\n|---|---|---|---|---|---|---|---|\n";
     for (const RunRecord* r : c.failures) {

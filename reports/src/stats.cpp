@@ -16,9 +16,7 @@
 
 namespace noisebench::reports {
 
-std::string to_string(MannWhitneyMethod m) {
-  return m == MannWhitneyMethod::exact ? "exact" : "normal approximation";
-}
+std::string to_string(MannWhitneyMethod m) { return m == MannWhitneyMethod::exact ? "exact" : "normal approximation"; }
 
 std::vector<double> average_ranks(const std::vector<double>& v) {
   std::vector<std::size_t> order(v.size());

@@ -32,8 +32,10 @@ void fill_cell(const ResultsData& data, const CellInfo& ci, TableCell& tc) {
   tc.cell = ci.index;
   tc.expected = data.runs_expected;
   for (const RunRecord* r : data.runs_of(ci.index)) {
-    if (r->status == "ok" && std::isfinite(r->value)) tc.values.push_back(r->value);
-    else ++tc.failed;
+    if (r->status == "ok" && std::isfinite(r->value))
+      tc.values.push_back(r->value);
+    else
+      ++tc.failed;
   }
   tc.n = static_cast<int>(tc.values.size());
   mean_std(tc.values, tc.mean, tc.std);

@@ -14,10 +14,23 @@ namespace noisebench::reports {
 namespace {
 
 const std::set<std::string>& standard_fields() {
-  static const std::set<std::string> f{"name", "family_index", "per_family_instance_index", "run_name", "run_type",
-                                       "repetitions", "repetition_index", "threads", "iterations", "real_time",
-                                       "cpu_time", "time_unit", "aggregate_name", "aggregate_unit", "label",
-                                       "error_occurred", "error_message"};
+  static const std::set<std::string> f{"name",
+                                       "family_index",
+                                       "per_family_instance_index",
+                                       "run_name",
+                                       "run_type",
+                                       "repetitions",
+                                       "repetition_index",
+                                       "threads",
+                                       "iterations",
+                                       "real_time",
+                                       "cpu_time",
+                                       "time_unit",
+                                       "aggregate_name",
+                                       "aggregate_unit",
+                                       "label",
+                                       "error_occurred",
+                                       "error_message"};
   return f;
 }
 
@@ -98,15 +111,17 @@ std::string timing_csv(const std::vector<TimingRow>& rows) {
 std::string timing_html(const std::vector<TimingRow>& rows) {
   if (rows.empty()) return {};
   const auto counters = counter_names(rows);
-  std::string s = "<table>\n<thead><tr><th>file</th><th>name</th><th>real_time</th><th>cpu_time</th><th>time_unit</th>"
-                  "<th>iterations</th>";
+  std::string s =
+      "<table>\n<thead><tr><th>file</th><th>name</th><th>real_time</th><th>cpu_time</th><th>time_unit</th>"
+      "<th>iterations</th>";
   for (const auto& c : counters) s += "<th>" + detail::html_escape(c) + "</th>";
   s += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
-    s += fmt::format("<tr><td>{}</td><th>{}{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td>",
-                     detail::html_escape(r.file), detail::html_escape(r.name),
-                     r.error.empty() ? "" : " <span class=\"missing\">(error: " + detail::html_escape(r.error) + ")</span>",
-                     detail::num(r.real_time), detail::num(r.cpu_time), detail::html_escape(r.time_unit), r.iterations);
+    s += fmt::format(
+        "<tr><td>{}</td><th>{}{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", detail::html_escape(r.file),
+        detail::html_escape(r.name),
+        r.error.empty() ? "" : " <span class=\"missing\">(error: " + detail::html_escape(r.error) + ")</span>",
+        detail::num(r.real_time), detail::num(r.cpu_time), detail::html_escape(r.time_unit), r.iterations);
     for (const auto& c : counters) s += "<td>" + counter_text(r, c) + "</td>";
     s += "</tr>\n";
   }

@@ -71,8 +71,10 @@ Eigen::MatrixXd sample_batch(const ProblemInfo& info, Eigen::Index n, std::uint6
 #if defined(NOISEBENCH_HAVE_RAW_FUNCTIONS)
 std::optional<functions::Kind> raw_kind(const std::string& plugin) {
   using functions::Kind;
-  static const std::map<std::string, Kind> kinds{{"sphere", Kind::sphere},       {"rosenbrock", Kind::rosenbrock},
-                                                 {"rastrigin", Kind::rastrigin}, {"griewank", Kind::griewank},
+  static const std::map<std::string, Kind> kinds{{"sphere", Kind::sphere},
+                                                 {"rosenbrock", Kind::rosenbrock},
+                                                 {"rastrigin", Kind::rastrigin},
+                                                 {"griewank", Kind::griewank},
                                                  {"ackley", Kind::ackley}};
   const auto it = kinds.find(plugin);
   if (it == kinds.end()) return std::nullopt;
@@ -251,7 +253,8 @@ void add_bench_command(CLI::App& app, Globals& g) {
       const std::string key = c.problem.plugin + c.problem.params.dump();
       if (!seen.insert("p" + key).second) continue;
       if (c.problem.plugin == "khepera") {
-        register_problem(*reg, c.problem, c.problem.params.value("scenario", 1) == 3 ? c.problem.params.value("robots", 2) : 1);
+        register_problem(*reg, c.problem,
+                         c.problem.params.value("scenario", 1) == 3 ? c.problem.params.value("robots", 2) : 1);
       } else {
         for (auto b : o->batches) register_problem(*reg, c.problem, b);
       }

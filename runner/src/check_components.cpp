@@ -29,7 +29,9 @@ constexpr Eigen::Index kBatch = 5;
 // winding down rather than ignoring stopped().
 constexpr std::int64_t kMaxCallsAfterStop = 10;
 
-bool same_bits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) noexcept {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 template <class A, class B>
 bool same_bits(const Eigen::DenseBase<A>& a, const Eigen::DenseBase<B>& b) noexcept {
@@ -156,8 +158,8 @@ RunRecord run_on_reference(const Registry& registry, const ComponentInfo& c, con
 /// ([-1, 1] per coordinate for an unbounded problem without one).
 Eigen::MatrixXd candidates(const ProblemInfo& info, Eigen::Index n) {
   Rng rng(kCandidateSeed);
-  const Box box = info.initialisation_box() != nullptr ? *info.initialisation_box()
-                                                       : Box::uniform(info.dimension, -1.0, 1.0);
+  const Box box =
+      info.initialisation_box() != nullptr ? *info.initialisation_box() : Box::uniform(info.dimension, -1.0, 1.0);
   Eigen::MatrixXd x(info.dimension, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     for (int i = 0; i < info.dimension; ++i) x(i, j) = rng.uniform(box.lower[i], box.upper[i]);
@@ -190,7 +192,8 @@ std::string check_info(const ProblemInfo& info) {
       return "init box must lie inside the bounds";
     }
   }
-  if (info.optimum && !std::isfinite(*info.optimum)) return fmt::format("optimum must be finite, got {}", *info.optimum);
+  if (info.optimum && !std::isfinite(*info.optimum))
+    return fmt::format("optimum must be finite, got {}", *info.optimum);
   return "";
 }
 
@@ -223,7 +226,8 @@ void check_problem(const Registry& registry, const ComponentInfo& c, const nlohm
     Rng rng(kProblemSeed);
     p->evaluate(x, first, rng);
     if (auto i = first_non_finite(first); i >= 0) {
-      return CheckResult{false, c.name, "evaluate", fmt::format("value {} of a batch of {} is {}", i, kBatch, first[i])};
+      return CheckResult{false, c.name, "evaluate",
+                         fmt::format("value {} of a batch of {} is {}", i, kBatch, first[i])};
     }
     if (info.has_true_value) {
       p->evaluate_true(x, first_true);
@@ -301,7 +305,8 @@ void check_noise(const Registry& registry, const ComponentInfo& c, const nlohman
   out.push_back(guarded_check(c.name, "apply", [&] {
     apply_once(first);
     if (auto i = first_non_finite(first); i >= 0) {
-      return CheckResult{false, c.name, "apply", fmt::format("observed value {} of {} is {}", i, first.size(), first[i])};
+      return CheckResult{false, c.name, "apply",
+                         fmt::format("observed value {} of {} is {}", i, first.size(), first[i])};
     }
     return CheckResult{true, c.name, "apply",
                        fmt::format("bound to a {}-d sphere, {} finite observed values", info.dimension, first.size())};
@@ -311,8 +316,9 @@ void check_noise(const Registry& registry, const ComponentInfo& c, const nlohman
     Eigen::VectorXd again;
     apply_once(again);
     if (!same_bits(first, again)) {
-      return CheckResult{false, c.name, "determinism",
-                         "a fresh instance with the same seed gave different values (draw only from the Rng handed in)"};
+      return CheckResult{
+          false, c.name, "determinism",
+          "a fresh instance with the same seed gave different values (draw only from the Rng handed in)"};
     }
     return CheckResult{true, c.name, "determinism", "same seed, bit-identical observed values"};
   }));
@@ -338,16 +344,16 @@ void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlo
     auto fail = [&](std::string why) { return CheckResult{false, c.name, "run", std::move(why)}; };
     if (first.failed) return fail(fmt::format("the objective failed: {}", first.failure));
     if (r.recommendation.size() != kReferenceDimension) {
-      return fail(fmt::format("recommendation must have {} coordinates, got {}", kReferenceDimension,
-                              r.recommendation.size()));
+      return fail(
+          fmt::format("recommendation must have {} coordinates, got {}", kReferenceDimension, r.recommendation.size()));
     }
     if (auto i = first_non_finite(r.recommendation); i >= 0) {
       return fail(fmt::format("recommendation coordinate {} is {}", i, r.recommendation[i]));
     }
     if (r.population.cols() != r.population_believed.size() ||
         (r.population.cols() > 0 && r.population.rows() != kReferenceDimension)) {
-      return fail(fmt::format("population is {}x{} with {} believed values", r.population.rows(),
-                              r.population.cols(), r.population_believed.size()));
+      return fail(fmt::format("population is {}x{} with {} believed values", r.population.rows(), r.population.cols(),
+                              r.population_believed.size()));
     }
     const auto& t = first.trace;
     if (t.iterations.empty()) return fail("no iteration was reported to the observer");
@@ -365,11 +371,10 @@ void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlo
   }));
   if (!out.back().passed) return;
 
-  out.push_back(first.outside == 0
-                    ? CheckResult{true, c.name, "bounds", "every candidate inside the bounds"}
-                    : CheckResult{false, c.name, "bounds",
-                                  fmt::format("{} of {} candidates outside the problem's bounds", first.outside,
-                                              first.evaluated)});
+  out.push_back(first.outside == 0 ? CheckResult{true, c.name, "bounds", "every candidate inside the bounds"}
+                                   : CheckResult{false, c.name, "bounds",
+                                                 fmt::format("{} of {} candidates outside the problem's bounds",
+                                                             first.outside, first.evaluated)});
   if (first.evaluated != first.used || first.used > budget) {
     out.push_back({false, c.name, "budget",
                    fmt::format("the problem evaluated {} candidates, the objective counted {} of {}", first.evaluated,
@@ -409,7 +414,8 @@ void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlo
   out.push_back(guarded_check(c.name, "failure", [&] {
     // Half-way through the first run: a deterministic optimizer gets there.
     const std::int64_t fail_after = first.used / 2;
-    if (fail_after == 0) return CheckResult{true, c.name, "failure", "not applicable: the run used under 2 evaluations"};
+    if (fail_after == 0)
+      return CheckResult{true, c.name, "failure", "not applicable: the run used under 2 evaluations"};
     RunRecord rec;
     try {
       rec = run_on_reference(registry, c, params, budget, fail_after);

@@ -189,8 +189,7 @@ void add_check_plugin_command(CLI::App& app, Globals& g) {
     std::int64_t budget = 300;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("check-plugin",
-                                 "check that a plugin library's components honour the plugin contract");
+  auto* cmd = app.add_subcommand("check-plugin", "check that a plugin library's components honour the plugin contract");
   cmd->add_option("library", o->library, "the plugin library (.so) to check")->required();
   cmd->add_option("--component", o->component, "check only this component");
   cmd->add_option("--params", o->params, "parameters for the checked components, as a JSON object");

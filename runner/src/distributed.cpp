@@ -96,7 +96,11 @@ std::uint64_t fingerprint(const Matrix& m) {
 class Coordinator {
  public:
   Coordinator(const std::vector<Task>& todo, ResultsStore& store, Executor& executor, Progress& progress, int ranks)
-      : todo_(todo), store_(store), executor_(executor), progress_(progress), remotes_(static_cast<std::size_t>(ranks)),
+      : todo_(todo),
+        store_(store),
+        executor_(executor),
+        progress_(progress),
+        remotes_(static_cast<std::size_t>(ranks)),
         active_(ranks - 1) {}
 
   void run() {
@@ -280,9 +284,10 @@ void run_distributed(const RunOptions& o, Globals& g) {
       return;
     }
     if (error) std::rethrow_exception(error);
-    throw ConfigError(fmt::format("run: rank {} resolved {} differently from rank 0; every rank must see the same "
-                                  "matrix and plugins",
-                                  mpi.rank, o.matrix));
+    throw ConfigError(
+        fmt::format("run: rank {} resolved {} differently from rank 0; every rank must see the same "
+                    "matrix and plugins",
+                    mpi.rank, o.matrix));
   }
 
   const int jobs = o.jobs > 0 ? o.jobs : default_jobs(mpi.node_size);

@@ -112,8 +112,8 @@ void add_evaluate_command(CLI::App& app, Globals& g) {
     auto problem = reg->make_problem(o->component, params);
     const ProblemInfo info = problem->info();
     if (o->true_value && !info.has_true_value) {
-      throw ConfigError(fmt::format("evaluate: --true needs a problem with a noise-free value, got {} (it has none)",
-                                    o->component));
+      throw ConfigError(
+          fmt::format("evaluate: --true needs a problem with a noise-free value, got {} (it has none)", o->component));
     }
 
     std::ifstream file;

@@ -20,8 +20,7 @@ static_assert(std::atomic<int>::is_always_lock_free, "the SIGINT handler needs a
 std::atomic<bool> g_tty{false};
 struct sigaction g_previous {};
 
-constexpr char kFirst[] =
-    "noisebench: interrupted: finishing the runs in flight (Ctrl-C again abandons them)\n";
+constexpr char kFirst[] = "noisebench: interrupted: finishing the runs in flight (Ctrl-C again abandons them)\n";
 constexpr char kSecond[] = "noisebench: abandoned the runs in flight; continue with --resume\n";
 
 void say(const char* text, std::size_t size) {

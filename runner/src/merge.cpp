@@ -77,7 +77,8 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
     throw ConfigError(fmt::format("merge: --out must be a directory, got a file: {}", out.string()));
   }
   fs::create_directories(out, ec);
-  if (ec) throw ConfigError(fmt::format("merge: cannot create the output directory {}: {}", out.string(), ec.message()));
+  if (ec)
+    throw ConfigError(fmt::format("merge: cannot create the output directory {}: {}", out.string(), ec.message()));
   const StoreLock lock(out, "merge");
   if (ResultsStore::exists(out)) {
     throw ConfigError(fmt::format("merge: --out {} already holds results; choose a new directory", out.string()));
@@ -87,8 +88,8 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     const fs::path& d = dirs[i];
     if (!fs::exists(d / "matrix.json") || !fs::exists(d / "runs.jsonl")) {
-      throw ConfigError(fmt::format("merge: {}: not a results directory (needs matrix.json and runs.jsonl)",
-                                    d.string()));
+      throw ConfigError(
+          fmt::format("merge: {}: not a results directory (needs matrix.json and runs.jsonl)", d.string()));
     }
     const json m = read_store_file(d, "matrix.json");
     const json c = read_store_file(d, "cells.json");
@@ -96,21 +97,24 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
       matrix = m;
       cells = c;
     } else if (m != matrix) {
-      throw ConfigError(fmt::format("merge: {}: holds results of another matrix than {}; only stores of one matrix "
-                                    "can be merged",
-                                    d.string(), dirs[0].string()));
+      throw ConfigError(
+          fmt::format("merge: {}: holds results of another matrix than {}; only stores of one matrix "
+                      "can be merged",
+                      d.string(), dirs[0].string()));
     } else if (c != cells) {
-      throw ConfigError(fmt::format("merge: {}: its cells.json differs from {}'s (other plugin versions or "
-                                    "defaults); merge stores run with the same plugins",
-                                    d.string(), dirs[0].string()));
+      throw ConfigError(
+          fmt::format("merge: {}: its cells.json differs from {}'s (other plugin versions or "
+                      "defaults); merge stores run with the same plugins",
+                      d.string(), dirs[0].string()));
     }
   }
 
   for (const char* name : {"traces", "runs.jsonl", "runs.jsonl.tmp", "matrix.json", "cells.json", "manifest.json"}) {
     if (fs::is_symlink(out / name, ec)) {
-      throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
-                                    "results directory: remove it or choose another --out",
-                                    (out / name).string()));
+      throw ConfigError(
+          fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
+                      "results directory: remove it or choose another --out",
+                      (out / name).string()));
     }
   }
   // Every store read and checked before anything is written.
@@ -131,9 +135,10 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
 
   fs::create_directories(out / "traces");
   if (fs::is_symlink(out / "traces", ec)) {
-    throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a results "
-                                  "directory: remove it or choose another --out",
-                                  (out / "traces").string()));
+    throw ConfigError(
+        fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a results "
+                    "directory: remove it or choose another --out",
+                    (out / "traces").string()));
   }
   const fs::path runs_tmp = out / "runs.jsonl.tmp";
   std::ofstream runs(runs_tmp, std::ios::binary | std::ios::trunc);
@@ -180,9 +185,10 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
       if (!trace.empty()) {
         const fs::path from = dirs[i] / trace;
         if (fs::is_symlink(out / trace, ec)) {
-          throw ConfigError(fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
-                                        "results directory",
-                                        (out / trace).string()));
+          throw ConfigError(
+              fmt::format("merge: {} is a symbolic link; noisebench does not write through links in a "
+                          "results directory",
+                          (out / trace).string()));
         }
         if (fs::exists(from)) {
           fs::create_directories((out / trace).parent_path());
@@ -217,23 +223,25 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
   write_text(out / "matrix.json", matrix.dump(2) + "\n");
 
   if (skipped > 0) {
-    std::cerr << fmt::format("merge: warning: skipped {} bad lines (--skip-bad); the merged store holds only valid "
-                             "records\n",
-                             skipped);
+    std::cerr << fmt::format(
+        "merge: warning: skipped {} bad lines (--skip-bad); the merged store holds only valid "
+        "records\n",
+        skipped);
   }
   if (missing_traces > 0) {
     std::cerr << fmt::format("merge: warning: {} recorded traces were missing from their stores\n", missing_traces);
   }
   if (conflicts > 0) {
-    std::cerr << fmt::format("merge: warning: {} runs differ between stores (same seeds should give the same "
-                             "values: were the stores made by different builds?)\n",
-                             conflicts);
+    std::cerr << fmt::format(
+        "merge: warning: {} runs differ between stores (same seeds should give the same "
+        "values: were the stores made by different builds?)\n",
+        conflicts);
   }
   if (!g.quiet) {
     std::size_t total = 0;
     if (cells.is_object()) total = cells.at("cells").size() * cells.at("runs").get<std::size_t>();
-    std::cerr << fmt::format("merged {} runs from {} stores into {} ({} duplicates dropped)", kept.size(),
-                             dirs.size(), out.string(), duplicates);
+    std::cerr << fmt::format("merged {} runs from {} stores into {} ({} duplicates dropped)", kept.size(), dirs.size(),
+                             out.string(), duplicates);
     if (total > 0) std::cerr << fmt::format("; {} of the matrix's {} runs", kept.size(), total);
     std::cerr << "\n";
     if (total > kept.size()) {

@@ -21,8 +21,12 @@ std::string duration(double s) {
 }  // namespace
 
 Progress::Progress(std::size_t total, std::size_t already, bool quiet)
-    : total_(total), already_(already), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : total_(total),
+      already_(already),
+      quiet_(quiet),
+      tty_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void Progress::done(bool ok, std::int64_t evaluations) {
   std::lock_guard lock(mutex_);

@@ -58,8 +58,8 @@ void add_replay_command(CLI::App& app, Globals& g) {
         if (r.cell == o->cell && r.run == o->run) x = r.recommendation;
       }
       if (x.empty()) {
-        throw ConfigError(fmt::format("replay: no recommendation recorded for cell {} run {} in {}", o->cell, o->run,
-                                      dir.string()));
+        throw ConfigError(
+            fmt::format("replay: no recommendation recorded for cell {} run {} in {}", o->cell, o->run, dir.string()));
       }
     }
     const auto reg = g.registry();

@@ -66,7 +66,8 @@ void add_report_command(CLI::App& app, Globals& g) {
     bool skip_bad = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
+  auto* cmd =
+      app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
   cmd->add_option("results", o->results, "results directory written by noisebench run")->required();
   cmd->add_option("-o,--out", o->out, "report directory (default: RESULTS/report)");
   cmd->add_option("--rows", o->rows, "table rows: auto, noise or problem (default: auto)");
@@ -74,14 +75,18 @@ void add_report_command(CLI::App& app, Globals& g) {
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--no-figures", o->no_figures, "write figure data and scripts but do not run gnuplot");
   cmd->add_option("--gnuplot", o->gnuplot, "gnuplot executable (default: gnuplot on PATH)");
-  cmd->add_option("--targets-per-decade", o->per_decade, "delta-f targets per decade (default: 5, or the matrix's report.targets)");
+  cmd->add_option("--targets-per-decade", o->per_decade,
+                  "delta-f targets per decade (default: 5, or the matrix's report.targets)");
   cmd->add_option("--target-range", o->target_range,
                   "delta-f exponents FROM,TO of the target grid (default: 2,-8, i.e. 10^2 down to 10^-8)");
-  cmd->add_option("--targets", o->targets, "absolute target values V1,V2,... (replace the delta-f grid on every problem)");
-  cmd->add_option("--budgets", o->budgets, "evaluation budgets B1,B2,... of the fixed-budget view (default: powers of ten)");
+  cmd->add_option("--targets", o->targets,
+                  "absolute target values V1,V2,... (replace the delta-f grid on every problem)");
+  cmd->add_option("--budgets", o->budgets,
+                  "evaluation budgets B1,B2,... of the fixed-budget view (default: powers of ten)");
   cmd->add_flag("--no-anytime", o->no_anytime, "leave out the ERT, runtime ECDF and fixed-budget views");
-  cmd->add_option("-j,--jobs", o->jobs, "gnuplot processes and trace-reading threads (default: all cores); "
-                                        "the files are the same whatever the number");
+  cmd->add_option("-j,--jobs", o->jobs,
+                  "gnuplot processes and trace-reading threads (default: all cores); "
+                  "the files are the same whatever the number");
   cmd->add_flag("--skip-bad", o->skip_bad, "report a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&g, o] {
     const fs::path results(o->results);
@@ -104,7 +109,8 @@ void add_report_command(CLI::App& app, Globals& g) {
     if (!o->target_range.empty()) {
       const auto r = number_list("--target-range", o->target_range);
       if (r.size() != 2) {
-        throw ConfigError(fmt::format("report: --target-range must be two exponents FROM,TO, got '{}'", o->target_range));
+        throw ConfigError(
+            fmt::format("report: --target-range must be two exponents FROM,TO, got '{}'", o->target_range));
       }
       options.anytime.exponents = std::make_pair(r[0], r[1]);
     }
@@ -113,7 +119,8 @@ void add_report_command(CLI::App& app, Globals& g) {
       std::vector<std::int64_t> b;
       for (double v : number_list("--budgets", o->budgets)) {
         if (v < 1 || v != std::floor(v) || v > 9e15) {
-          throw ConfigError(fmt::format("report: --budgets must be positive whole evaluation counts, got '{}'", o->budgets));
+          throw ConfigError(
+              fmt::format("report: --budgets must be positive whole evaluation counts, got '{}'", o->budgets));
         }
         b.push_back(static_cast<std::int64_t>(v));
       }

@@ -142,8 +142,7 @@ void conclude(const RunOptions& o, Globals& g, const Registry& registry, const M
 void add_run_command(CLI::App& app, Globals& g) {
   auto o = std::make_shared<RunOptions>();
 #if NOISEBENCH_HAVE_MPI
-  const char* description =
-      "run a matrix and write its results (under mpirun or srun: distributed over the MPI ranks)";
+  const char* description = "run a matrix and write its results (under mpirun or srun: distributed over the MPI ranks)";
 #else
   const char* description = "run a matrix and write its results";
 #endif
@@ -151,11 +150,13 @@ void add_run_command(CLI::App& app, Globals& g) {
   cmd->add_option("matrix", o->matrix, "matrix file (JSON)")->required();
   cmd->add_option("-o,--out", o->out, "results directory (default: results/<matrix name>)");
   cmd->add_flag("--resume", o->resume, "continue a results directory: run exactly the missing runs");
-  cmd->add_option("-j,--jobs", o->jobs, "parallel runs (default: all cores; under MPI, per rank: the cores shared "
-                                        "among the node's ranks)")
+  cmd->add_option("-j,--jobs", o->jobs,
+                  "parallel runs (default: all cores; under MPI, per rank: the cores shared "
+                  "among the node's ranks)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--shard", o->shard, "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
-                                       "combine the stores with `noisebench merge`");
+  cmd->add_option("--shard", o->shard,
+                  "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
+                  "combine the stores with `noisebench merge`");
   cmd->add_flag("--isolate", o->isolate, "run each run in its own process: a plugin that crashes fails only its run");
   cmd->add_flag("--report", o->report, "write the report into OUT/report when the runs are done");
   add_limit_options(*cmd, o->limits);
@@ -167,10 +168,11 @@ void add_run_command(CLI::App& app, Globals& g) {
     }
 #else
     if (launcher_world_size() > 1) {
-      throw ConfigError(fmt::format("run: this noisebench was built without MPI, so under an MPI launcher each of "
-                                    "the {} processes would run the whole matrix; rebuild with MPI "
-                                    "(libopenmpi-dev), or split the work with --shard K/N",
-                                    launcher_world_size()));
+      throw ConfigError(
+          fmt::format("run: this noisebench was built without MPI, so under an MPI launcher each of "
+                      "the {} processes would run the whole matrix; rebuild with MPI "
+                      "(libopenmpi-dev), or split the work with --shard K/N",
+                      launcher_world_size()));
     }
 #endif
     run_single(*o, g);

@@ -67,7 +67,8 @@ void add_limit_options(CLI::App& cmd, MatrixLimits& limits) {
       ->check(CLI::PositiveNumber);
 }
 
-std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix, const nlohmann::json& manifest) {
+std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix,
+                                         const nlohmann::json& manifest) {
   auto store = std::make_unique<ResultsStore>(output_dir(options, matrix), matrix, options.resume, manifest);
   for (const auto& n : store->notices()) std::cerr << "noisebench: " << n << "\n";
   return store;
@@ -80,19 +81,22 @@ void check_output_dir(const fs::path& dir, const std::string& command) {
     throw ConfigError(fmt::format("{}: --out must be a directory, got a file: {}", command, dir.string()));
   }
   fs::create_directories(dir, ec);
-  if (ec) throw ConfigError(fmt::format("{}: cannot create the output directory {}: {}", command, dir.string(), ec.message()));
+  if (ec)
+    throw ConfigError(
+        fmt::format("{}: cannot create the output directory {}: {}", command, dir.string(), ec.message()));
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    throw ConfigError(fmt::format("{}: the output directory {} must be writable: {}", command, dir.string(),
-                                  std::strerror(errno)));
+    throw ConfigError(
+        fmt::format("{}: the output directory {} must be writable: {}", command, dir.string(), std::strerror(errno)));
   }
   std::size_t seen = 0;
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (++seen > 100000) break;
     if (it->is_symlink(ec)) {
-      throw ConfigError(fmt::format("{}: {} is a symbolic link; noisebench does not write through links in an "
-                                    "output directory: remove it or choose another --out",
-                                    command, it->path().string()));
+      throw ConfigError(
+          fmt::format("{}: {} is a symbolic link; noisebench does not write through links in an "
+                      "output directory: remove it or choose another --out",
+                      command, it->path().string()));
     }
   }
 }
@@ -110,9 +114,7 @@ void test_hold(std::size_t recorded) {
     return std::pair<std::size_t, std::string>{n, s.substr(colon + 1)};
   }();
   if (hold.second.empty() || recorded != hold.first) return;
-  {
-    std::ofstream(hold.second) << ::getpid() << "\n";
-  }
+  { std::ofstream(hold.second) << ::getpid() << "\n"; }
   std::error_code ec;
   while (fs::exists(hold.second, ec)) std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }

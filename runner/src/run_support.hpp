@@ -28,7 +28,7 @@ struct RunOptions {
   bool resume = false;
   bool isolate = false;
   bool report = false;
-  int jobs = 0;  ///< 0: every core (divided among the MPI ranks of a node)
+  int jobs = 0;         ///< 0: every core (divided among the MPI ranks of a node)
   MatrixLimits limits;  ///< --max-cells, --max-runs
 };
 
@@ -36,7 +36,8 @@ struct RunOptions {
 void add_limit_options(CLI::App& cmd, MatrixLimits& limits);
 
 /// Opens the store of a run and prints what reopening it did (bad lines moved aside).
-std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix, const nlohmann::json& manifest);
+std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix,
+                                         const nlohmann::json& manifest);
 
 /// Checks an output directory a command writes files into (report, export):
 /// a directory (created if missing), writable, and without symbolic links

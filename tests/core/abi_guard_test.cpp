@@ -15,7 +15,7 @@
 
 namespace {
 
-const char* const kAbiHeaders[] = {"aggregation.hpp", "neighbourhood.hpp", "noise.hpp", "objective.hpp",
+const char* const kAbiHeaders[] = {"aggregation.hpp", "neighbourhood.hpp", "noise.hpp",  "objective.hpp",
                                    "optimizer.hpp",   "params.hpp",        "plugin.hpp", "ports.hpp",
                                    "problem.hpp",     "rng.hpp",           "types.hpp"};
 
@@ -41,8 +41,8 @@ std::string abi_hash() {
   std::string all;
   for (const char* h : kAbiHeaders) {
     all += h;
-    all += normalise(noisebench::test::read_file(std::string(NOISEBENCH_TEST_SOURCE_DIR) +
-                                                    "/core/include/noisebench/" + h));
+    all += normalise(
+        noisebench::test::read_file(std::string(NOISEBENCH_TEST_SOURCE_DIR) + "/core/include/noisebench/" + h));
   }
   return fmt::format("{:016x}", noisebench::hash_string(all));
 }

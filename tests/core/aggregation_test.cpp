@@ -37,7 +37,7 @@ TEST(Aggregation, MeanAndMedian) {
 TEST(Aggregation, PowerMeans) {
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_DOUBLE_EQ(agg_of(Aggregation::power(1.0), {1, 2, 6}), 3.0);
-  EXPECT_NEAR(agg_of(Aggregation::power(0.0), {1, 4, 16}), 4.0, 1e-12);        // geometric
+  EXPECT_NEAR(agg_of(Aggregation::power(0.0), {1, 4, 16}), 4.0, 1e-12);         // geometric
   EXPECT_NEAR(agg_of(Aggregation::power(-1.0), {1, 2, 4}), 3.0 / 1.75, 1e-12);  // harmonic
   EXPECT_NEAR(agg_of(Aggregation::power(2.0), {1, 7}), 5.0, 1e-12);             // quadratic
   EXPECT_EQ(agg_of(Aggregation::power(-inf), {3, 2, 8}), 2.0);

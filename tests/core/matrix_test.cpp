@@ -126,7 +126,8 @@ TEST(Matrix, NoiseStacksAndNoiseFree) {
 TEST(Matrix, MoreSpecificBudgetWins) {
   json d = base();
   d["problems"][0]["budget"] = {{"evaluations", 50}};
-  d["optimizers"].push_back(json::parse(R"({"label": "RS2", "plugin": "random_search", "budget": {"evaluations": 7}})"));
+  d["optimizers"].push_back(
+      json::parse(R"({"label": "RS2", "plugin": "random_search", "budget": {"evaluations": 7}})"));
   const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
   EXPECT_EQ(m.cells[0].budget, 50);
   EXPECT_EQ(m.cells[1].budget, 7);
@@ -175,23 +176,27 @@ TEST(Matrix, BadInputMessages) {
   EXPECT_EQ(error_of(d), "m.json: unknown field 'lable'; did you mean 'label'? (at /problems/0/lable)");
   d = base();
   d.erase("budget");
-  EXPECT_EQ(error_of(d), "m.json: budget must be given at the top level or on every problem or optimizer, got null "
-                         "(at /budget)");
+  EXPECT_EQ(error_of(d),
+            "m.json: budget must be given at the top level or on every problem or optimizer, got null "
+            "(at /budget)");
   d = base();
   d["optimizers"].push_back(d["optimizers"][0]);
-  EXPECT_EQ(error_of(d), "m.json: optimizer label 'RS' is used twice (at /optimizers/0 and /optimizers/1); give one "
-                         "of them a 'label'");
+  EXPECT_EQ(error_of(d),
+            "m.json: optimizer label 'RS' is used twice (at /optimizers/0 and /optimizers/1); give one "
+            "of them a 'label'");
   d = base();
   d["problems"] = json::array();
   EXPECT_EQ(error_of(d), "m.json: problems must be a non-empty array, got [] (at /problems)");
   d = base();
   d["problems"][0]["params"]["upper"] = -10;
-  EXPECT_EQ(error_of(d), "m.json: sphere: upper must be greater than lower, got lower -5.12 and upper -10 (at "
-                         "/problems/0)");
+  EXPECT_EQ(error_of(d),
+            "m.json: sphere: upper must be greater than lower, got lower -5.12 and upper -10 (at "
+            "/problems/0)");
   d = base();
   d["assessment"] = {{"mode", "true-value"}};
-  EXPECT_EQ(error_of(d), "m.json: mode must be one of auto, true_value, reevaluate, got \"true-value\"; did you mean "
-                         "'true_value'? (at /assessment/mode)");
+  EXPECT_EQ(error_of(d),
+            "m.json: mode must be one of auto, true_value, reevaluate, got \"true-value\"; did you mean "
+            "'true_value'? (at /assessment/mode)");
 }
 
 TEST(Matrix, FileErrors) {
@@ -200,7 +205,8 @@ TEST(Matrix, FileErrors) {
     Matrix::load(dir / "missing.json", test::bundled());
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "missing.json").string() + ": cannot open file: no such file or not readable");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "missing.json").string() + ": cannot open file: no such file or not readable");
   }
   test::write_file(dir / "bad.json", "{\n  \"name\": \"x\",\n  \"runs\": 3,,\n}\n");
   try {
@@ -220,9 +226,10 @@ TEST(Matrix, ASweepProductTooLargeIsRefusedBeforeExpanding) {
   json many = json::array();
   for (int i = 1; i <= 1000; ++i) many.push_back(i);
   d["problems"][0] = {{"plugin", "sphere"}, {"sweep", {{"dimension", many}, {"lower", many}}}};
-  EXPECT_EQ(error_of(d), "m.json: sweep must expand to at most 10000 combinations (--max-cells), got "
-                         "{\"dimension\":[1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,1... (1000000 combinations) "
-                         "(at /problems/0/sweep)");
+  EXPECT_EQ(error_of(d),
+            "m.json: sweep must expand to at most 10000 combinations (--max-cells), got "
+            "{\"dimension\":[1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,1... (1000000 combinations) "
+            "(at /problems/0/sweep)");
   // One list longer than any sweep may be.
   json d2 = base();
   d2["noise"][0]["sweep"]["sigma"] = json(std::vector<double>(200000, 0.5));
@@ -234,8 +241,9 @@ TEST(Matrix, ASweepProductTooLargeIsRefusedBeforeExpanding) {
 TEST(Matrix, CellAndRunCapsAreCheckedAndCanBeRaised) {
   json d = base();
   d["runs"] = 400000;  // 3 cells x 400000 runs
-  EXPECT_EQ(error_of(d), "m.json: the matrix must expand to at most 1000000 runs (--max-runs), got 1200000 (3 cells x "
-                         "400000 runs) (at /runs)");
+  EXPECT_EQ(error_of(d),
+            "m.json: the matrix must expand to at most 1000000 runs (--max-runs), got 1200000 (3 cells x "
+            "400000 runs) (at /runs)");
   MatrixLimits raised;
   raised.max_runs = 2'000'000;
   EXPECT_EQ(Matrix::from_json(d, "m.json", test::bundled(), raised).run_count(), 1'200'000u);
@@ -248,8 +256,9 @@ TEST(Matrix, CellAndRunCapsAreCheckedAndCanBeRaised) {
     Matrix::from_json(two, "m.json", test::bundled(), few);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "m.json: the matrix must expand to at most 3 cells (--max-cells), got 4 (2 "
-                                     "problems x 2 noise stacks x 1 optimizers)");
+    EXPECT_EQ(std::string(e.what()),
+              "m.json: the matrix must expand to at most 3 cells (--max-cells), got 4 (2 "
+              "problems x 2 noise stacks x 1 optimizers)");
   }
 }
 
@@ -279,8 +288,9 @@ TEST(Matrix, LabelsCannotMakeTwoCellsShareAKey) {
   json d = base();
   d["problems"] = json::parse(R"([{"plugin": "sphere", "label": "p|x"}, {"plugin": "sphere", "label": "p"}])");
   d["noise"] = json::parse(R"([{"plugin": "gaussian", "label": "n"}, {"plugin": "gaussian", "label": "x|n"}])");
-  EXPECT_EQ(error_of(d), "m.json: label must not contain '|' (it separates the labels in a cell's key, which seeds its "
-                         "runs), got \"p|x\" (at /problems/0/label)");
+  EXPECT_EQ(error_of(d),
+            "m.json: label must not contain '|' (it separates the labels in a cell's key, which seeds its "
+            "runs), got \"p|x\" (at /problems/0/label)");
   json d2 = base();
   d2["optimizers"][0]["label"] = std::string(10000, 'L');
   EXPECT_NE(error_of(d2).find("m.json: label must have at most 200 characters, got \"LLLL"), std::string::npos)
@@ -289,8 +299,8 @@ TEST(Matrix, LabelsCannotMakeTwoCellsShareAKey) {
 }
 
 TEST(Matrix, TheNameMustBeOnePathComponent) {
-  for (const std::string& name : std::vector<std::string>{"../../somewhere/else", "/abs/path", "..", ".",
-                                                          std::string("a\0b", 3), "a\\b"}) {
+  for (const std::string& name :
+       std::vector<std::string>{"../../somewhere/else", "/abs/path", "..", ".", std::string("a\0b", 3), "a\\b"}) {
     json d = base();
     d["name"] = name;
     const std::string e = error_of(d);
@@ -305,12 +315,14 @@ TEST(Matrix, TheNameMustBeOnePathComponent) {
 TEST(Matrix, NumbersOutOfRangeAreRefusedNotClamped) {
   json d = base();
   d["budget"]["evaluations"] = std::uint64_t{1} << 63;
-  EXPECT_EQ(error_of(d), "m.json: budget.evaluations must be an integer < 2^63, got 9223372036854775808 (at "
-                         "/budget/evaluations)");
+  EXPECT_EQ(error_of(d),
+            "m.json: budget.evaluations must be an integer < 2^63, got 9223372036854775808 (at "
+            "/budget/evaluations)");
   json d2 = base();
   d2["assessment"] = {{"final_samples", 1'000'000'000'000}};
-  EXPECT_EQ(error_of(d2), "m.json: final_samples must be an integer <= 100000, got 1000000000000 (at "
-                          "/assessment/final_samples)");
+  EXPECT_EQ(error_of(d2),
+            "m.json: final_samples must be an integer <= 100000, got 1000000000000 (at "
+            "/assessment/final_samples)");
   json d3 = base();
   d3["runs"] = 1e30;
   EXPECT_EQ(error_of(d3), "m.json: runs must be an integer <= 1000000, got 1e+30 (at /runs)");

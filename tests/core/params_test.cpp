@@ -3,10 +3,10 @@
 
 #include <gtest/gtest.h>
 
+using nlohmann::json;
 using noisebench::Param;
 using noisebench::ParameterError;
 using noisebench::Schema;
-using nlohmann::json;
 
 namespace {
 
@@ -41,8 +41,7 @@ TEST(Params, DefaultsAreFilledIn) {
 }
 
 TEST(Params, ErrorsNameSubjectFieldRuleValueAndPlace) {
-  EXPECT_EQ(error_of({{"w", 3}}),
-            "pso: w must be a number in [0, 2], got 3 (at /optimizers/0/params/w in m.json)");
+  EXPECT_EQ(error_of({{"w", 3}}), "pso: w must be a number in [0, 2], got 3 (at /optimizers/0/params/w in m.json)");
   EXPECT_EQ(error_of({{"swarm_size", 0}}),
             "pso: swarm_size must be an integer >= 1, got 0 (at /optimizers/0/params/swarm_size in m.json)");
   EXPECT_EQ(error_of({{"swarm_size", 2.5}}),

@@ -275,8 +275,9 @@ TEST(ResultsStore, ResumeWithoutMatrixJsonIsRefusedWithTheFix) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              dir.path().string() + ": --resume refused: the store holds runs but no matrix.json, so they cannot be "
-                                    "checked against the matrix given; copy the matrix the runs were made with to " +
+              dir.path().string() +
+                  ": --resume refused: the store holds runs but no matrix.json, so they cannot be "
+                  "checked against the matrix given; copy the matrix the runs were made with to " +
                   (dir / "matrix.json").string() + " and resume again, or choose another --out");
   }
 }
@@ -294,13 +295,16 @@ TEST(ResultsStore, SymbolicLinksInTheStoreAreNotFollowed) {
       ResultsStore store(dir / "store", m, true, json::object());
       FAIL() << name;
     } catch (const ConfigError& e) {
-      EXPECT_EQ(std::string(e.what()), path.string() + ": is a symbolic link; noisebench does not write through links "
-                                                        "in a results or report directory: remove it or choose "
-                                                        "another output directory");
+      EXPECT_EQ(std::string(e.what()), path.string() +
+                                           ": is a symbolic link; noisebench does not write through links "
+                                           "in a results or report directory: remove it or choose "
+                                           "another output directory");
     }
     std::filesystem::remove(path);
-    if (std::string(name) == "traces") std::filesystem::create_directory(path);
-    else test::write_file(path, "");
+    if (std::string(name) == "traces")
+      std::filesystem::create_directory(path);
+    else
+      test::write_file(path, "");
   }
   EXPECT_EQ(test::read_file(dir / "victim"), "precious\n");
 }
@@ -312,7 +316,8 @@ TEST(ResultsStore, AnOutputThatCannotBeAStoreIsAUserError) {
     ResultsStore store(dir / "file", small(2), false, json::object());
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "file").string() + ": the output directory must be a directory, got a file");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "file").string() + ": the output directory must be a directory, got a file");
   }
 }
 
@@ -398,7 +403,8 @@ TEST(StoreReader, PropertyResumeAlwaysEndsWithTheUninterruptedRecords) {
     }
     const auto runs = ResultsStore::read_runs(dir.path());
     ASSERT_EQ(runs.size(), reference.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].to_json().dump(), reference[i]) << "trial " << trial;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      EXPECT_EQ(runs[i].to_json().dump(), reference[i]) << "trial " << trial;
   }
 }
 
@@ -410,8 +416,9 @@ TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
     for (int r = 0; r < 2; ++r) {
       RunRecord rec = record(0, r);
       rec.seed = m.seed_of(m.cells[0], r);
-      rec.trace = store.write_trace(0, r, "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
-                                          "0,10,5,,,\n1,20,3,,,\n");
+      rec.trace = store.write_trace(0, r,
+                                    "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
+                                    "0,10,5,,,\n1,20,3,,,\n");
       store.append(rec);
     }
   }
@@ -427,8 +434,9 @@ TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
   EXPECT_EQ(trace_error(), "");
   const auto t1 = dir / "traces" / "c0000_r0001.csv";
   test::write_file(t1, header + "0,10,5,,,\n1,2");  // torn
-  EXPECT_EQ(trace_error(), t1.string() + ": line 3: incomplete (no newline: the file was cut short) (the trace of "
-                                         "cell 0 run 1); pass --skip-bad to read the store without those traces");
+  EXPECT_EQ(trace_error(), t1.string() +
+                               ": line 3: incomplete (no newline: the file was cut short) (the trace of "
+                               "cell 0 run 1); pass --skip-bad to read the store without those traces");
   test::write_file(t1, header + "0,10,5,,,\n@@garbage@@\n");
   EXPECT_NE(trace_error().find(": line 3: a row must have 6 fields, got 1"), std::string::npos) << trace_error();
   test::write_file(t1, header + "0,10,5,,,\nx,20,3,,,\n");

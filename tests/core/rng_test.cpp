@@ -55,8 +55,8 @@ TEST(Rng, StreamSeedsDependOnEveryInput) {
   for (std::uint64_t m : {0ULL, 1ULL}) {
     for (const char* key : {"sphere|none|pso", "sphere|none|ga"}) {
       for (std::uint64_t run : {0ULL, 1ULL, 2ULL}) {
-        for (auto p : {Purpose::initialisation, Purpose::algorithm, Purpose::problem, Purpose::noise,
-                       Purpose::assessment}) {
+        for (auto p :
+             {Purpose::initialisation, Purpose::algorithm, Purpose::problem, Purpose::noise, Purpose::assessment}) {
           seeds.insert(stream_seed(run_seed(m, key, run), p));
         }
       }

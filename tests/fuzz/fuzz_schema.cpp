@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const json params = parse_json_text(params_text, "params");
     if (params.is_object()) {
-      for (auto it = params.begin(); it != params.end(); ++it) (void)schema.check(it.key(), it.value(), "fuzz", "/params", "f");
+      for (auto it = params.begin(); it != params.end(); ++it)
+        (void)schema.check(it.key(), it.value(), "fuzz", "/params", "f");
       (void)schema.resolve(params, "fuzz", "/params", "f");
     }
   } catch (const ConfigError&) {

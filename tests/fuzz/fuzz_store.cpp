@@ -54,11 +54,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       }
       case 1: {
-        const StoreLayout l = StoreLayout::from_documents(parse_json_text(text, "cells.json"), json{{"seed", 7}},
-                                                          "cells.json");
-        const std::string lines =
-            R"({"cell":0,"run":0,"status":"ok","value":1,"problem":"sphere","seed":1})" "\n"
-            R"({"cell":1,"run":2,"status":"failed","value":null})" "\n";
+        const StoreLayout l =
+            StoreLayout::from_documents(parse_json_text(text, "cells.json"), json{{"seed", 7}}, "cells.json");
+        const std::string lines = R"({"cell":0,"run":0,"status":"ok","value":1,"problem":"sphere","seed":1})"
+                                  "\n"
+                                  R"({"cell":1,"run":2,"status":"failed","value":null})"
+                                  "\n";
         check_contents(ResultsStore::check_lines(lines, l), l);
         break;
       }

@@ -43,7 +43,8 @@ const Study& study() {
     std::ofstream(s.base / "matrix.json") << matrix.dump(2);
     const std::string exe = NOISEBENCH_TEST_BINARY;
     std::string out;
-    if (run("'" + exe + "' -q run '" + (s.base / "matrix.json").string() + "' --out '" + s.results.string() + "'", out) != 0) {
+    if (run("'" + exe + "' -q run '" + (s.base / "matrix.json").string() + "' --out '" + s.results.string() + "'",
+            out) != 0) {
       s.error = "run failed: " + out;
     } else if (run("'" + exe + "' report '" + s.results.string() + "'", s.output) != 0) {
       s.error = "report failed: " + s.output;
@@ -65,7 +66,8 @@ std::vector<std::string> group_ids() {
   std::vector<std::string> ids{"all", "dim2", "dim3"};
   for (const auto& e : fs::directory_iterator(study().report / "tables")) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("ert_", 0) == 0 && n.ends_with(".csv") && n != "ert_overview.csv") ids.push_back(n.substr(4, n.size() - 8));
+    if (n.rfind("ert_", 0) == 0 && n.ends_with(".csv") && n != "ert_overview.csv")
+      ids.push_back(n.substr(4, n.size() - 8));
   }
   return ids;
 }
@@ -82,7 +84,8 @@ TEST(AnytimeReport, WritesEveryTableAndFigure) {
   }
   for (const auto& id : ids) {
     if (id.rfind("dim", 0) != 0 && id != "all") {
-      for (const char* ext : {".md", ".tex", ".csv"}) EXPECT_TRUE(fs::exists(s.report / "tables" / ("ert_" + id + ext))) << id;
+      for (const char* ext : {".md", ".tex", ".csv"})
+        EXPECT_TRUE(fs::exists(s.report / "tables" / ("ert_" + id + ext))) << id;
     }
     for (const char* ext : {".md", ".tex", ".csv"}) {
       EXPECT_TRUE(fs::exists(s.report / "tables" / ("fixed_budget_" + id + ext))) << id << ext;
@@ -153,7 +156,8 @@ TEST(AnytimeReport, BadOptionsExitWithStatus2) {
   const std::pair<const char*, const char*> cases[] = {
       {"--targets 0.5,x", "report: --targets must be finite numbers separated by commas, got '0.5,x'"},
       {"--target-range 2", "report: --target-range must be two exponents FROM,TO, got '2'"},
-      {"--target-range=-8,2", "report: target range must go from a larger to a smaller delta-f exponent (e.g. 2 to -8), got [-8.0,2.0]"},
+      {"--target-range=-8,2",
+       "report: target range must go from a larger to a smaller delta-f exponent (e.g. 2 to -8), got [-8.0,2.0]"},
       {"--targets-per-decade 0", "report: targets per decade must be in [1, 100], got 0"},
       {"--budgets 10,0.5", "report: --budgets must be positive whole evaluation counts, got '10,0.5'"},
   };
@@ -166,7 +170,9 @@ TEST(AnytimeReport, BadOptionsExitWithStatus2) {
   std::ofstream(s.base / "bad.json") << R"({"name": "x", "runs": 1, "budget": {"evaluations": 10},
     "problems": [{"plugin": "sphere"}], "optimizers": [{"plugin": "random_search"}], "report": {"budget": [1]}})";
   std::string out;
-  EXPECT_EQ(run(std::string("'") + NOISEBENCH_TEST_BINARY + "' validate '" + (s.base / "bad.json").string() + "'", out), 2) << out;
+  EXPECT_EQ(run(std::string("'") + NOISEBENCH_TEST_BINARY + "' validate '" + (s.base / "bad.json").string() + "'", out),
+            2)
+      << out;
   EXPECT_NE(out.find("unknown field 'budget'"), std::string::npos) << out;
   EXPECT_NE(out.find("did you mean 'budgets'"), std::string::npos) << out;
 }

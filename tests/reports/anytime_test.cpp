@@ -168,8 +168,8 @@ TEST(Anytime, TargetGridIsCocos) {
 }
 
 TEST(Anytime, ReportOptionsFromTheMatrix) {
-  const auto o = parse_anytime_options(json::parse(R"({"targets": {"per_decade": 2, "from": 1, "to": -3}, "budgets": [10, 100]})"),
-                                       "m.json", {});
+  const auto o = parse_anytime_options(
+      json::parse(R"({"targets": {"per_decade": 2, "from": 1, "to": -3}, "budgets": [10, 100]})"), "m.json", {});
   EXPECT_EQ(o.per_decade, 2);
   EXPECT_EQ(o.to_exponent, -3);
   EXPECT_EQ(o.budgets, (std::vector<std::int64_t>{10, 100}));
@@ -184,7 +184,8 @@ TEST(Anytime, ReportOptionsFromTheMatrix) {
     return std::string("no error");
   };
   EXPECT_EQ(message(R"({"target": {}})"), "m.json: unknown field 'target' at /report (allowed: targets, budgets)");
-  EXPECT_EQ(message(R"({"targets": {"per_decade": 2.5}})"), "m.json: report/targets/per_decade must be an integer, got 2.5");
+  EXPECT_EQ(message(R"({"targets": {"per_decade": 2.5}})"),
+            "m.json: report/targets/per_decade must be an integer, got 2.5");
   EXPECT_EQ(message(R"({"budgets": [0]})"), "m.json: report/budgets must hold positive integers, got 0");
   EXPECT_EQ(message(R"({"targets": {"values": []}})"),
             "m.json: report/targets/values must be a non-empty array of numbers, got []");
@@ -196,7 +197,7 @@ TEST(Anytime, ReportOptionsFromTheMatrix) {
 TEST(Anytime, BbobGroupsFromCellParams) {
   CellInfo c;
   c.problem_plugin = "bbob";
-  const std::pair<int, const char*> cases[] = {{1, "separable"},   {5, "separable"},         {6, "moderate"},
+  const std::pair<int, const char*> cases[] = {{1, "separable"},        {5, "separable"},   {6, "moderate"},
                                                {10, "ill-conditioned"}, {19, "multimodal"}, {24, "weakly structured"}};
   for (const auto& [f, g] : cases) {
     c.problem_params = {{"function", f}, {"instance", 1}, {"dimension", 2}};
@@ -230,19 +231,25 @@ fs::path bbob_store() {
     for (int d : {2, 3}) {
       for (const char* opt : {"a", "b"}) {
         const std::string label = "bbob_f" + std::to_string(f) + "_d" + std::to_string(d);
-        cells.push_back({{"cell", index},
-                         {"budget", 100},
-                         {"problem", {{"plugin", "bbob"}, {"label", label}, {"params", {{"function", f}, {"instance", 1}, {"dimension", d}}}}},
-                         {"noise", {{"label", "none"}, {"layers", json::array()}}},
-                         {"optimizer", {{"plugin", "random_search"}, {"label", opt}, {"params", json::object()}}}});
+        cells.push_back(
+            {{"cell", index},
+             {"budget", 100},
+             {"problem",
+              {{"plugin", "bbob"}, {"label", label}, {"params", {{"function", f}, {"instance", 1}, {"dimension", d}}}}},
+             {"noise", {{"label", "none"}, {"layers", json::array()}}},
+             {"optimizer", {{"plugin", "random_search"}, {"label", opt}, {"params", json::object()}}}});
         for (int r = 0; r < 2; ++r) {
           const std::string t = "traces/c" + std::to_string(index) + "_r" + std::to_string(r) + ".csv";
           // At 50 evaluations optimizer a reaches f_opt + 9e-4 (past the 1e-3
           // target, short of 10^-3.2), b reaches f_opt + 0.9 (past 1, short of 10^-0.2).
           const double last = opt[0] == 'a' ? 9e-4 : 0.9;
-          write(dir / t, "iteration,evaluations,true_value,believed,population_mean,positions_mean\n0,10,110,,,\n1,50," +
-                             std::to_string(100 + last) + ",,,\n");
-          runs += json{{"cell", index}, {"run", r}, {"status", "ok"}, {"evaluations", 100}, {"value", 100 + last}, {"trace", t}}.dump() + "\n";
+          write(dir / t,
+                "iteration,evaluations,true_value,believed,population_mean,positions_mean\n0,10,110,,,\n1,50," +
+                    std::to_string(100 + last) + ",,,\n");
+          runs += json{{"cell", index},       {"run", r},  {"status", "ok"}, {"evaluations", 100},
+                       {"value", 100 + last}, {"trace", t}}
+                      .dump() +
+                  "\n";
         }
         ++index;
       }

@@ -65,8 +65,8 @@ TEST(Export, IohProfilerFilesParseAndHoldEveryRun) {
     if (e.path().extension() != ".json") continue;
     ++json_files;
     const json meta = json::parse(read_file(e.path()));
-    for (const char* key : {"version", "suite", "function_id", "function_name", "maximization", "algorithm",
-                            "attributes", "scenarios"}) {
+    for (const char* key :
+         {"version", "suite", "function_id", "function_name", "maximization", "algorithm", "attributes", "scenarios"}) {
       EXPECT_TRUE(meta.contains(key)) << key << " in " << e.path();
     }
     // IOHanalyzer reads a meta file with its current reader only when
@@ -126,18 +126,28 @@ TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
   // 30 evaluations used in all. Expected rows: 10 5, 20 2, 30 2.
   const fs::path dir = fs::temp_directory_path() / ("noisebench-ioh-same-count-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  write(dir / "cells.json",
-        json{{"runs", 1},
-             {"cells", json::array({{{"cell", 0}, {"budget", 30},
-                                     {"problem", {{"plugin", "sphere"}, {"label", "sphere"}, {"params", {{"dimension", 2}}}}},
-                                     {"noise", {{"label", "none"}, {"layers", json::array()}}},
-                                     {"optimizer", {{"plugin", "random_search"}, {"label", "rs"}, {"params", json::object()}}}}})}}
-            .dump());
-  write(dir / "traces" / "t.csv", "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
-                                  "0,10,5,,,\n1,20,3,,,\n2,20,2,,,\n3,25,4,,,\n");
-  write(dir / "runs.jsonl", json{{"cell", 0}, {"run", 0}, {"status", "ok"}, {"evaluations", 30}, {"value", 4},
-                                 {"trace", "traces/t.csv"}, {"recommendation", {0.1, 0.2}}}
-                                .dump() + "\n");
+  write(
+      dir / "cells.json",
+      json{{"runs", 1},
+           {"cells",
+            json::array({{{"cell", 0},
+                          {"budget", 30},
+                          {"problem", {{"plugin", "sphere"}, {"label", "sphere"}, {"params", {{"dimension", 2}}}}},
+                          {"noise", {{"label", "none"}, {"layers", json::array()}}},
+                          {"optimizer", {{"plugin", "random_search"}, {"label", "rs"}, {"params", json::object()}}}}})}}
+          .dump());
+  write(dir / "traces" / "t.csv",
+        "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
+        "0,10,5,,,\n1,20,3,,,\n2,20,2,,,\n3,25,4,,,\n");
+  write(dir / "runs.jsonl", json{{"cell", 0},
+                                 {"run", 0},
+                                 {"status", "ok"},
+                                 {"evaluations", 30},
+                                 {"value", 4},
+                                 {"trace", "traces/t.csv"},
+                                 {"recommendation", {0.1, 0.2}}}
+                                    .dump() +
+                                "\n");
   const auto data = noisebench::reports::load_results(dir, nullptr);
   const auto files = noisebench::reports::export_iohprofiler(data, dir / "ioh");
   fs::path dat;

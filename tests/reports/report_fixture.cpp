@@ -64,8 +64,9 @@ Store make() {
       {"budget", {{"evaluations", 300}}},
       {"problems", json::array({{{"plugin", "sphere"}, {"params", {{"dimension", 3}}}}})},
       {"noise", json::array({{{"plugin", "gaussian"}, {"sweep", {{"sigma", json::array({0, 1})}}}}})},
-      {"optimizers", json::array({{{"label", "rs"}, {"plugin", "random_search"}},
-                                  {{"label", "rs_big"}, {"plugin", "random_search"}, {"params", {{"batch_size", 50}}}}})}};
+      {"optimizers",
+       json::array({{{"label", "rs"}, {"plugin", "random_search"}},
+                    {{"label", "rs_big"}, {"plugin", "random_search"}, {"params", {{"batch_size", 50}}}}})}};
   write(base / "matrix.json", matrix.dump(2));
   const std::string exe = NOISEBENCH_TEST_BINARY;
   std::string out;
@@ -87,20 +88,26 @@ Store make() {
     kept += j.dump() + "\n";
   }
   write(s.results / "runs.jsonl", kept);
-  write(s.results / "bench" / "timing.json",
-        json{{"context", {{"date", "today"}, {"num_cpus", 2}}},
-             {"benchmarks", json::array({{{"name", "sphere/d:30"}, {"run_type", "iteration"}, {"iterations", 1000},
-                                          {"real_time", 12.5}, {"cpu_time", 12.25}, {"time_unit", "us"},
-                                          {"items_per_second", 2.4e6}}})}}
-            .dump(2));
+  write(s.results / "bench" / "timing.json", json{{"context", {{"date", "today"}, {"num_cpus", 2}}},
+                                                  {"benchmarks", json::array({{{"name", "sphere/d:30"},
+                                                                               {"run_type", "iteration"},
+                                                                               {"iterations", 1000},
+                                                                               {"real_time", 12.5},
+                                                                               {"cpu_time", 12.25},
+                                                                               {"time_unit", "us"},
+                                                                               {"items_per_second", 2.4e6}}})}}
+                                                 .dump(2));
   write(s.results / "trajectories" / "best.trajectory.json",
         json{{"arena", {{"polygon", json::array({{0, 0}, {1, 0}, {1, 1}, {0, 1}})}}},
              {"robots", json::array({{{"x", {0.1, 0.2, 0.4}}, {"y", {0.1, 0.3, 0.5}}, {"heading", {0, 0.5, 1}}}})}}
             .dump());
   const std::string q = " '" + s.results.string() + "'";
-  if (run(exe + " report" + q, out) != 0) s.error = "report failed: " + out;
-  else if (run(exe + " export" + q + " --format csv --out '" + s.csv.string() + "'", out) != 0) s.error = "csv export failed: " + out;
-  else if (run(exe + " export" + q + " --format iohprofiler --out '" + s.ioh.string() + "'", out) != 0) s.error = "ioh export failed: " + out;
+  if (run(exe + " report" + q, out) != 0)
+    s.error = "report failed: " + out;
+  else if (run(exe + " export" + q + " --format csv --out '" + s.csv.string() + "'", out) != 0)
+    s.error = "csv export failed: " + out;
+  else if (run(exe + " export" + q + " --format iohprofiler --out '" + s.ioh.string() + "'", out) != 0)
+    s.error = "ioh export failed: " + out;
   return s;
 }
 
@@ -139,38 +146,83 @@ bool well_formed_xml(const std::string& t, std::string& root, std::string& why) 
       i = e + std::strlen(end);
       return true;
     };
-    if (t.compare(i, 4, "<!--") == 0) { if (!skip_to("-->")) { why = "open comment"; return false; } continue; }
-    if (t.compare(i, 9, "<![CDATA[") == 0) { if (!skip_to("]]>")) { why = "open CDATA"; return false; } continue; }
-    if (t.compare(i, 2, "<?") == 0) { if (!skip_to("?>")) { why = "open declaration"; return false; } continue; }
-    if (t.compare(i, 2, "<!") == 0) { if (!skip_to(">")) { why = "open doctype"; return false; } continue; }
+    if (t.compare(i, 4, "<!--") == 0) {
+      if (!skip_to("-->")) {
+        why = "open comment";
+        return false;
+      }
+      continue;
+    }
+    if (t.compare(i, 9, "<![CDATA[") == 0) {
+      if (!skip_to("]]>")) {
+        why = "open CDATA";
+        return false;
+      }
+      continue;
+    }
+    if (t.compare(i, 2, "<?") == 0) {
+      if (!skip_to("?>")) {
+        why = "open declaration";
+        return false;
+      }
+      continue;
+    }
+    if (t.compare(i, 2, "<!") == 0) {
+      if (!skip_to(">")) {
+        why = "open doctype";
+        return false;
+      }
+      continue;
+    }
     const bool closing = t.compare(i, 2, "</") == 0;
     std::size_t j = i + (closing ? 2 : 1);
     std::string name;
-    while (j < t.size() && !std::isspace(static_cast<unsigned char>(t[j])) && t[j] != '>' && t[j] != '/') name += t[j++];
-    if (name.empty()) { why = "empty tag name"; return false; }
+    while (j < t.size() && !std::isspace(static_cast<unsigned char>(t[j])) && t[j] != '>' && t[j] != '/')
+      name += t[j++];
+    if (name.empty()) {
+      why = "empty tag name";
+      return false;
+    }
     char quote = 0;
     while (j < t.size() && (quote || t[j] != '>')) {
-      if (quote && t[j] == quote) quote = 0;
-      else if (!quote && (t[j] == '"' || t[j] == '\'')) quote = t[j];
+      if (quote && t[j] == quote)
+        quote = 0;
+      else if (!quote && (t[j] == '"' || t[j] == '\''))
+        quote = t[j];
       ++j;
     }
-    if (j >= t.size()) { why = "unterminated tag " + name; return false; }
+    if (j >= t.size()) {
+      why = "unterminated tag " + name;
+      return false;
+    }
     const bool self_closing = t[j - 1] == '/';
     i = j + 1;
     if (closing) {
-      if (stack.empty() || stack.back() != name) { why = "mismatched </" + name + ">"; return false; }
+      if (stack.empty() || stack.back() != name) {
+        why = "mismatched </" + name + ">";
+        return false;
+      }
       stack.pop_back();
     } else {
       if (stack.empty()) {
-        if (seen_root) { why = "two root elements"; return false; }
+        if (seen_root) {
+          why = "two root elements";
+          return false;
+        }
         seen_root = true;
         root = name;
       }
       if (!self_closing) stack.push_back(name);
     }
   }
-  if (!stack.empty()) { why = "unclosed <" + stack.back() + ">"; return false; }
-  if (!seen_root) { why = "no element"; return false; }
+  if (!stack.empty()) {
+    why = "unclosed <" + stack.back() + ">";
+    return false;
+  }
+  if (!seen_root) {
+    why = "no element";
+    return false;
+  }
   return true;
 }
 

@@ -21,9 +21,13 @@ std::vector<std::string> split(const std::string& line) {
   std::string cur;
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) { out.push_back(cur); cur.clear(); }
-    else cur += c;
+    if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted) {
+      out.push_back(cur);
+      cur.clear();
+    } else
+      cur += c;
   }
   out.push_back(cur);
   return out;
@@ -36,7 +40,8 @@ TEST(Report, StoreAndReportAreMade) {
   ASSERT_TRUE(s.error.empty()) << s.error;
   EXPECT_TRUE(fs::exists(s.report / "index.html"));
   EXPECT_TRUE(fs::exists(s.report / "report.md"));
-  for (const char* f : {"sphere.md", "sphere.tex", "sphere.csv", "ranks.md", "ranks.tex", "ranks.csv", "timing.csv", "failures.csv"}) {
+  for (const char* f :
+       {"sphere.md", "sphere.tex", "sphere.csv", "ranks.md", "ranks.tex", "ranks.csv", "timing.csv", "failures.csv"}) {
     EXPECT_TRUE(fs::exists(s.report / "tables" / f)) << f;
   }
 }

@@ -67,22 +67,24 @@ TEST(BadInput, UnknownPluginSuggestsTheClosest) {
 TEST(BadInput, ParameterOutOfRange) {
   json d = good();
   d["problems"][0]["params"]["dimension"] = 0;
-  expect_refused(d.dump(),
-                 "sphere: dimension must be an integer in [1, 100000], got 0 (at /problems/0/params/dimension in FILE)");
+  expect_refused(
+      d.dump(), "sphere: dimension must be an integer in [1, 100000], got 0 (at /problems/0/params/dimension in FILE)");
 }
 
 TEST(BadInput, UnknownParameterSuggestsTheClosest) {
   json d = good();
   d["problems"][0]["params"] = {{"dimensoin", 3}};
-  expect_refused(d.dump(), "sphere: unknown parameter 'dimensoin'; did you mean 'dimension'? (at "
-                           "/problems/0/params/dimensoin in FILE)");
+  expect_refused(d.dump(),
+                 "sphere: unknown parameter 'dimensoin'; did you mean 'dimension'? (at "
+                 "/problems/0/params/dimensoin in FILE)");
 }
 
 TEST(BadInput, EmptySweep) {
   json d = good();
   d["noise"][0]["sweep"]["sigma"] = json::array();
-  expect_refused(d.dump(), "FILE: sweep.sigma must be a non-empty array of values or a range {\"from\": a, \"to\": b}, got [] "
-                  "(at /noise/0/sweep/sigma)");
+  expect_refused(d.dump(),
+                 "FILE: sweep.sigma must be a non-empty array of values or a range {\"from\": a, \"to\": b}, got [] "
+                 "(at /noise/0/sweep/sigma)");
 }
 
 TEST(BadInput, ZeroRuns) {
@@ -161,8 +163,7 @@ TEST(BadInput, ReadersRefuseADamagedStoreUnlessToldToSkip) {
   text.insert(second, "junk{\n");  // line 3 of 5
   test::write_file(dir / "out" / "runs.jsonl", text);
   const std::string file = (dir / "out" / "runs.jsonl").string();
-  for (const std::string cmd : {"report " + q(dir / "out") + " --no-figures -q",
-                                "export " + q(dir / "out") + " -q",
+  for (const std::string cmd : {"report " + q(dir / "out") + " --no-figures -q", "export " + q(dir / "out") + " -q",
                                 "merge " + q(dir / "out") + " --out " + q(dir / "merged") + " -q"}) {
     const auto r = test::noisebench(cmd);
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
@@ -263,13 +264,15 @@ TEST(BadInput, TheCellCapIsAFlag) {
 TEST(BadInput, SwarmScenarioTypoSuggestsSwarm) {
   json d = good();
   d["problems"][0] = {{"plugin", "khepera"}, {"params", {{"scenario", "swarn"}}}};
-  expect_refused(d.dump(), "FILE: khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean "
-                           "'swarm'? (at /problems/0)");
+  expect_refused(d.dump(),
+                 "FILE: khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean "
+                 "'swarm'? (at /problems/0)");
 }
 
 TEST(BadInput, ProximityTopologyTypoSuggestsProximity) {
   json d = good();
   d["optimizers"][0] = {{"plugin", "pso"}, {"params", {{"topology", "proximty"}}}};
-  expect_refused(d.dump(), "pso: topology must be one of ring, global, von_neumann, proximity, got \"proximty\"; did "
-                           "you mean 'proximity'? (at /optimizers/0/params/topology in FILE)");
+  expect_refused(d.dump(),
+                 "pso: topology must be one of ring, global, von_neumann, proximity, got \"proximty\"; did "
+                 "you mean 'proximity'? (at /optimizers/0/params/topology in FILE)");
 }

@@ -8,9 +8,10 @@ using namespace noisebench;
 TEST(List, ShowsEveryBundledComponentWithParameterDocs) {
   const auto r = test::noisebench("list");
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* s : {"sphere", "rosenbrock", "rastrigin", "griewank", "gaussian", "random_search",
-                        "dimension (integer, default 30", "sigma (number, default 1.0; must be a number >= 0): "
-                        "standard deviation of the additive noise"}) {
+  for (const char* s :
+       {"sphere", "rosenbrock", "rastrigin", "griewank", "gaussian", "random_search", "dimension (integer, default 30",
+        "sigma (number, default 1.0; must be a number >= 0): "
+        "standard deviation of the additive noise"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   }
 }
@@ -22,8 +23,9 @@ TEST(List, FiltersByKindAndRefusesUnknownKinds) {
   EXPECT_EQ(r.out.find("sphere"), std::string::npos);
   r = test::noisebench("list optimisers");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.out, "noisebench: error: list: kind must be one of problems, noise, optimizers, got \"optimisers\"; "
-                   "did you mean 'optimizers'?\n");
+  EXPECT_EQ(r.out,
+            "noisebench: error: list: kind must be one of problems, noise, optimizers, got \"optimisers\"; "
+            "did you mean 'optimizers'?\n");
 }
 
 TEST(Describe, ShowsTypeDefaultRangeAndDoc) {
@@ -43,7 +45,8 @@ TEST(Describe, ShowsTypeDefaultRangeAndDoc) {
 
 TEST(Validate, ReportsCellsWithoutRunning) {
   test::TempDir dir;
-  test::write_file(dir / "m.json", test::read_file(std::string(NOISEBENCH_TEST_SOURCE_DIR) + "/examples/quickstart.json"));
+  test::write_file(dir / "m.json",
+                   test::read_file(std::string(NOISEBENCH_TEST_SOURCE_DIR) + "/examples/quickstart.json"));
   const auto r = test::noisebench("validate '" + (dir / "m.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find(": ok: 'quickstart'"), std::string::npos) << r.out;

@@ -197,8 +197,8 @@ TEST(Scale, IdenticalResultsUnderMpi) {
   const std::string m = q(dir / "m.json");
   ASSERT_EQ(test::noisebench("run " + m + " --out " + q(dir / "j1") + " --jobs 1 -q").exit_code, 0);
   const std::string mpirun = "mpirun --oversubscribe --allow-run-as-root ";
-  const auto r = test::run_shell(mpirun + "-np 3 '" NOISEBENCH_TEST_BINARY "' run " + m + " --out " + q(dir / "mpi") +
-                                 " -q");
+  const auto r =
+      test::run_shell(mpirun + "-np 3 '" NOISEBENCH_TEST_BINARY "' run " + m + " --out " + q(dir / "mpi") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto reference = test::runs_without_timing(dir / "j1");
   EXPECT_EQ(test::runs_without_timing(dir / "mpi"), reference);
@@ -213,8 +213,8 @@ TEST(Scale, IdenticalResultsUnderMpi) {
   EXPECT_EQ(test::runs_without_timing(dir / "mpi_iso"), reference);
 
   // A user error ends every rank with exit code 2 and one message.
-  const auto bad = test::run_shell(mpirun + "-np 2 '" NOISEBENCH_TEST_BINARY "' run " + m + " --out " +
-                                   q(dir / "mpi") + " -q");
+  const auto bad =
+      test::run_shell(mpirun + "-np 2 '" NOISEBENCH_TEST_BINARY "' run " + m + " --out " + q(dir / "mpi") + " -q");
   EXPECT_NE(bad.exit_code, 0) << bad.out;
   EXPECT_NE(bad.out.find("already holds results"), std::string::npos) << bad.out;
 #endif
@@ -224,9 +224,9 @@ TEST(Scale, KillNineThenResumeLosesAndDuplicatesNothing) {
   const fs::path& ref = slow_reference();
   test::TempDir dir;
   test::write_file(dir / "slow.json", kSlowMatrix);
-  const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "-q",
-                                  "--jobs", "2"},
-                                 dir / "log", std::pair{3, dir / "held"});
+  const pid_t pid =
+      spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "-q", "--jobs", "2"},
+                   dir / "log", std::pair{3, dir / "held"});
   ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGKILL);
   EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
@@ -242,8 +242,7 @@ TEST(Scale, CtrlCFinishesRunsInFlightExits130AndResumes) {
   const fs::path& ref = slow_reference();
   test::TempDir dir;
   test::write_file(dir / "slow.json", kSlowMatrix);
-  const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "--jobs",
-                                  "2"},
+  const pid_t pid = spawn_runner({"run", (dir / "slow.json").string(), "--out", (dir / "part").string(), "--jobs", "2"},
                                  dir / "log", std::pair{3, dir / "held"});
   ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGINT);
@@ -267,9 +266,9 @@ TEST(Scale, SecondCtrlCAbandonsRunsInFlight) {
   test::write_file(dir / "long.json", kLongMatrix);
   const auto ref = test::noisebench("run " + q(dir / "long.json") + " --out " + q(dir / "ref") + " -q --jobs 2");
   ASSERT_EQ(ref.exit_code, 0) << ref.out;
-  const pid_t pid = spawn_runner({"run", (dir / "long.json").string(), "--out", (dir / "part").string(), "-q",
-                                  "--jobs", "2", "--isolate"},
-                                 dir / "log", std::pair{1, dir / "held"});
+  const pid_t pid = spawn_runner(
+      {"run", (dir / "long.json").string(), "--out", (dir / "part").string(), "-q", "--jobs", "2", "--isolate"},
+      dir / "log", std::pair{1, dir / "held"});
   // Held after the first run is recorded: the others are in flight or waiting to be collected.
   ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   ::kill(pid, SIGINT);
@@ -339,9 +338,9 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   for (const char* bad : {"0/3", "4/3", "3", "a/b", "1/0", "-1/2", "1/2/3"}) {
     const auto r = test::noisebench("run " + m + " --out " + q(dir / "never") + " -q --shard " + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.out;
-    EXPECT_NE(r.out.find(std::string("--shard must be K/N with 1 <= K <= N (shards count from 1, e.g. 2/8), got ") +
-                         bad),
-              std::string::npos)
+    EXPECT_NE(
+        r.out.find(std::string("--shard must be K/N with 1 <= K <= N (shards count from 1, e.g. 2/8), got ") + bad),
+        std::string::npos)
         << r.out;
   }
   EXPECT_FALSE(fs::exists(dir / "never" / "runs.jsonl"));
@@ -411,9 +410,9 @@ TEST(Scale, PluginFaultsFailOnlyTheirRuns) {
 TEST(Scale, ASecondWriterIsRefusedWhileReadersStillWork) {
   test::TempDir dir;
   test::write_file(dir / "m.json", kMatrix);
-  const pid_t pid = spawn_runner({"run", (dir / "m.json").string(), "--out", (dir / "out").string(), "-q", "--jobs",
-                                  "2"},
-                                 dir / "log", std::pair{5, dir / "held"});
+  const pid_t pid =
+      spawn_runner({"run", (dir / "m.json").string(), "--out", (dir / "out").string(), "-q", "--jobs", "2"},
+                   dir / "log", std::pair{5, dir / "held"});
   ASSERT_TRUE(wait_for_hold(pid, dir / "held")) << test::read_file(dir / "log");
   const auto second = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " -q --resume");
   EXPECT_EQ(second.exit_code, 2) << second.out;
@@ -422,8 +421,7 @@ TEST(Scale, ASecondWriterIsRefusedWhileReadersStillWork) {
                             std::to_string(pid) + "); wait for it to finish or choose another output directory\n");
   const auto merge = test::noisebench("merge " + q(dir / "out") + " --out " + q(dir / "out") + " -q");
   EXPECT_EQ(merge.exit_code, 2) << merge.out;
-  EXPECT_NE(merge.out.find("being written by another noisebench (pid " + std::to_string(pid) + ")"),
-            std::string::npos)
+  EXPECT_NE(merge.out.find("being written by another noisebench (pid " + std::to_string(pid) + ")"), std::string::npos)
       << merge.out;
   // A reader reads the complete lines written so far.
   const auto exported = test::noisebench("export " + q(dir / "out") + " --out " + q(dir / "csv") + " -q");

@@ -16,7 +16,8 @@ std::string fixture(const std::string& name) {
 }
 
 TEST(CheckPluginCommand, BundledFunctionsPass) {
-  const auto r = noisebench(std::string("check-plugin '") + NOISEBENCH_TEST_PLUGIN_DIR + "/libnoisebench_functions.so'");
+  const auto r =
+      noisebench(std::string("check-plugin '") + NOISEBENCH_TEST_PLUGIN_DIR + "/libnoisebench_functions.so'");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("PASS sphere: determinism: same seed, bit-identical values"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("FAIL"), std::string::npos) << r.out;
@@ -53,7 +54,8 @@ TEST(CheckPluginCommand, CreateFailuresFailTheCheck) {
 TEST(CheckPluginCommand, ParamsSelectAFaultyMode) {
   const auto ok = noisebench("check-plugin " + fixture("faulty"));
   EXPECT_EQ(ok.exit_code, 0) << ok.out;
-  const auto bad = noisebench("check-plugin " + fixture("faulty") + " --component faulty --params '{\"mode\": \"throw\"}'");
+  const auto bad =
+      noisebench("check-plugin " + fixture("faulty") + " --component faulty --params '{\"mode\": \"throw\"}'");
   EXPECT_EQ(bad.exit_code, 1) << bad.out;
   EXPECT_NE(bad.out.find("FAIL faulty: evaluate: problem 'faulty': evaluate failed: faulty: evaluate threw on purpose"),
             std::string::npos)

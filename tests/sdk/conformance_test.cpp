@@ -65,12 +65,12 @@ TEST_P(BundledPlugin, PassesEveryCheck) {
   EXPECT_TRUE(std::any_of(results.begin(), results.end(), [](const auto& r) { return r.check == "determinism"; }));
 }
 
-INSTANTIATE_TEST_SUITE_P(Sdk, BundledPlugin, ::testing::ValuesIn(bundled_libraries()),
-                         [](const auto& info) {
-                           std::string n = info.param.substr(0, info.param.size() - 3);
-                           std::replace_if(n.begin(), n.end(), [](char c) { return !std::isalnum(c); }, '_');
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Sdk, BundledPlugin, ::testing::ValuesIn(bundled_libraries()), [](const auto& info) {
+  std::string n = info.param.substr(0, info.param.size() - 3);
+  std::replace_if(
+      n.begin(), n.end(), [](char c) { return !std::isalnum(c); }, '_');
+  return n;
+});
 
 TEST(Conformance, FindsEachFaultOfTheMisbehavingComponents) {
   const auto results = check_library(NOISEBENCH_TEST_MISBEHAVING);

@@ -25,9 +25,9 @@ namespace noisebench {
 /// The score of one run.
 struct AssessmentResult {
   double value = 0.0;
-  std::string method;               ///< "true_value" | "reevaluate"
-  Eigen::VectorXd selected;         ///< the candidate that was scored
-  std::int64_t evaluations = 0;     ///< evaluations the assessment spent
+  std::string method;            ///< "true_value" | "reevaluate"
+  Eigen::VectorXd selected;      ///< the candidate that was scored
+  std::int64_t evaluations = 0;  ///< evaluations the assessment spent
 };
 
 /// Scores `result` on `problem`. Throws EvaluationError when the problem

@@ -44,8 +44,8 @@ class BudgetedObjective final : public Objective {
  public:
   /// `problem` and `noise` must outlive the objective. `problem_rng` feeds an
   /// intrinsically stochastic problem, `noise_rng` the noise stack.
-  BudgetedObjective(Problem& problem, const ProblemInfo& info, NoiseStack& noise, std::int64_t budget,
-                    Rng& problem_rng, Rng& noise_rng);
+  BudgetedObjective(Problem& problem, const ProblemInfo& info, NoiseStack& noise, std::int64_t budget, Rng& problem_rng,
+                    Rng& noise_rng);
 
   const ProblemInfo& info() const noexcept override { return info_; }
   std::int64_t budget() const noexcept override { return budget_; }

@@ -47,9 +47,9 @@ struct ComponentInfo {
   std::string version;
   std::string description;
   Schema schema;
-  std::filesystem::path library;            ///< file it came from
-  std::string library_sdk_version;          ///< SDK the library was built with
-  std::shared_ptr<LoadedLibrary> handle;    ///< keeps the library loaded
+  std::filesystem::path library;          ///< file it came from
+  std::string library_sdk_version;        ///< SDK the library was built with
+  std::shared_ptr<LoadedLibrary> handle;  ///< keeps the library loaded
   const noisebench_component* raw = nullptr;
 };
 

@@ -31,18 +31,18 @@ namespace noisebench {
 
 /// One component entry after sweep expansion.
 struct ComponentSpec {
-  std::string plugin;        ///< component name
-  std::string label;         ///< name in results and reports
-  nlohmann::json params;     ///< resolved: every schema parameter present
-  nlohmann::json swept;      ///< the swept values of this expansion ({} when none)
-  std::string pointer;       ///< JSON pointer of the entry in the matrix
+  std::string plugin;                  ///< component name
+  std::string label;                   ///< name in results and reports
+  nlohmann::json params;               ///< resolved: every schema parameter present
+  nlohmann::json swept;                ///< the swept values of this expansion ({} when none)
+  std::string pointer;                 ///< JSON pointer of the entry in the matrix
   std::optional<std::int64_t> budget;  ///< entry-level budget, if given
 };
 
 /// A stack of noise models applied in order (empty: noise-free).
 struct NoiseSpec {
   std::vector<ComponentSpec> layers;
-  std::string label;         ///< "none", "gaussian(sigma=0.5)", "gaussian(sigma=1)+outlier(p=0.1)"
+  std::string label;  ///< "none", "gaussian(sigma=0.5)", "gaussian(sigma=1)+outlier(p=0.1)"
   std::string pointer;
 };
 
@@ -50,8 +50,8 @@ struct NoiseSpec {
 struct AssessmentSpec {
   enum class Mode { automatic, true_value, reevaluate };
   Mode mode = Mode::automatic;  ///< automatic: true value where there is one
-  int selection_samples = 5;     ///< evaluations of each final population member
-  int final_samples = 30;        ///< evaluations of the selected candidate
+  int selection_samples = 5;    ///< evaluations of each final population member
+  int final_samples = 30;       ///< evaluations of the selected candidate
 };
 
 /// One problem x noise x optimizer combination.
@@ -60,8 +60,8 @@ struct Cell {
   ComponentSpec problem;
   NoiseSpec noise;
   ComponentSpec optimizer;
-  std::int64_t budget = 0;   ///< evaluations (optimizer, then problem, then top level)
-  std::string key;           ///< "problem|noise|optimizer" labels: part of every run's seed
+  std::int64_t budget = 0;  ///< evaluations (optimizer, then problem, then top level)
+  std::string key;          ///< "problem|noise|optimizer" labels: part of every run's seed
 };
 
 /// Longest label (and matrix name) accepted: labels name files of reports and exports.
@@ -70,8 +70,8 @@ inline constexpr std::size_t kMaxLabelLength = 200;
 /// Caps on what a matrix may expand to, checked before anything is expanded
 /// (`noisebench run/validate --max-cells N --max-runs N` raise them).
 struct MatrixLimits {
-  std::size_t max_cells = 10'000;     ///< problems x noise stacks x optimizers, after sweeps
-  std::size_t max_runs = 1'000'000;   ///< cells x runs
+  std::size_t max_cells = 10'000;    ///< problems x noise stacks x optimizers, after sweeps
+  std::size_t max_runs = 1'000'000;  ///< cells x runs
 };
 
 /// A validated matrix.

@@ -47,18 +47,18 @@ class NullObserver final : public Observer {
 
 /// What an optimizer hands back.
 struct OptimizerResult {
-  Eigen::VectorXd recommendation;          ///< the point it recommends
+  Eigen::VectorXd recommendation;                              ///< the point it recommends
   double believed = std::numeric_limits<double>::quiet_NaN();  ///< its own value for it
-  Eigen::MatrixXd population;              ///< final population, one column each (may be empty)
-  Eigen::VectorXd population_believed;     ///< believed value of each population member
-  std::int64_t iterations = 0;             ///< iterations (generations) completed
-  std::string message;                     ///< termination reason, free text
+  Eigen::MatrixXd population;                                  ///< final population, one column each (may be empty)
+  Eigen::VectorXd population_believed;                         ///< believed value of each population member
+  std::int64_t iterations = 0;                                 ///< iterations (generations) completed
+  std::string message;                                         ///< termination reason, free text
 };
 
 /// The random streams and the observer of one run.
 struct RunContext {
-  Rng& init;          ///< initial population / starting point
-  Rng& algorithm;     ///< everything else the optimizer draws
+  Rng& init;       ///< initial population / starting point
+  Rng& algorithm;  ///< everything else the optimizer draws
   Observer& observer;
 };
 

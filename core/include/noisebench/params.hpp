@@ -59,12 +59,34 @@ struct Param {
   static Param aggregate(std::string name, nlohmann::json def, std::string doc);
   static Param any(std::string name, nlohmann::json def, std::string doc);
 
-  Param& at_least(double v) { min = v; min_exclusive = false; return *this; }
-  Param& above(double v) { min = v; min_exclusive = true; return *this; }
-  Param& at_most(double v) { max = v; max_exclusive = false; return *this; }
-  Param& below(double v) { max = v; max_exclusive = true; return *this; }
-  Param& of_length(std::size_t n) { length = n; return *this; }
-  Param& mandatory() { required = true; return *this; }
+  Param& at_least(double v) {
+    min = v;
+    min_exclusive = false;
+    return *this;
+  }
+  Param& above(double v) {
+    min = v;
+    min_exclusive = true;
+    return *this;
+  }
+  Param& at_most(double v) {
+    max = v;
+    max_exclusive = false;
+    return *this;
+  }
+  Param& below(double v) {
+    max = v;
+    max_exclusive = true;
+    return *this;
+  }
+  Param& of_length(std::size_t n) {
+    length = n;
+    return *this;
+  }
+  Param& mandatory() {
+    required = true;
+    return *this;
+  }
 
   /// The range as text: "in [0, 1]", ">= 1", "one of ring, global", "".
   std::string rule() const;
@@ -86,8 +108,8 @@ class Schema {
   /// defaults filled in. Throws ParameterError:
   ///   "<subject>: <name> must <rule>, got <value> (at <pointer> in <file>)".
   /// `pointer` is the JSON pointer of the params object in the matrix.
-  nlohmann::json resolve(const nlohmann::json& given, const std::string& subject,
-                         const std::string& pointer, const std::string& file) const;
+  nlohmann::json resolve(const nlohmann::json& given, const std::string& subject, const std::string& pointer,
+                         const std::string& file) const;
 
   /// Checks one value of parameter `name` (at JSON pointer `at`) and returns
   /// it normalised (an integral float becomes an integer). Throws

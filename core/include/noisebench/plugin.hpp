@@ -60,9 +60,9 @@
 
 /// The toolchain tag: what must match between host and plugin for C++ types
 /// (std::string, Eigen objects) to cross the boundary safely.
-#define NOISEBENCH_TOOLCHAIN                                                 \
-  NOISEBENCH_COMPILER_TAG_ "/" NOISEBENCH_STDLIB_TAG_ "/eigen-" NOISEBENCH_STR_( \
-      EIGEN_WORLD_VERSION) "." NOISEBENCH_STR_(EIGEN_MAJOR_VERSION)
+#define NOISEBENCH_TOOLCHAIN                          \
+  NOISEBENCH_COMPILER_TAG_ "/" NOISEBENCH_STDLIB_TAG_ \
+                           "/eigen-" NOISEBENCH_STR_(EIGEN_WORLD_VERSION) "." NOISEBENCH_STR_(EIGEN_MAJOR_VERSION)
 
 namespace noisebench {
 
@@ -92,8 +92,7 @@ class ProblemShim final : public ProblemPort {
   PortStatus evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept override {
     return guarded([&] { impl_->evaluate_true(x, out); });
   }
-  PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng,
-                    const std::string& path) noexcept override {
+  PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) noexcept override {
     return guarded([&] { impl_->record(x, rng, path); });
   }
   PortStatus neighbourhood(NeighbourhoodGraph& out, bool& published) noexcept override {
@@ -199,8 +198,8 @@ class PluginBuilder {
  private:
   PluginBuilder& add(ComponentKind kind, std::string name, std::string version, std::string description,
                      const Schema& schema, std::function<void*(const nlohmann::json&)> make) {
-    entries_.push_back({kind, std::move(name), std::move(version), std::move(description),
-                        schema.to_json().dump(), std::move(make)});
+    entries_.push_back(
+        {kind, std::move(name), std::move(version), std::move(description), schema.to_json().dump(), std::move(make)});
     return *this;
   }
   std::deque<detail::ComponentEntry> entries_;
@@ -279,10 +278,10 @@ class DescriptorHolder {
 /// symbol. Use once per library; the block that follows receives a
 /// PluginBuilder named by the argument.
 #define NOISEBENCH_PLUGIN(builder)                                                          \
-  static void noisebench_define_plugin_(::noisebench::PluginBuilder& builder);               \
-  static const noisebench_descriptor* noisebench_plugin_entry_impl_() {                      \
+  static void noisebench_define_plugin_(::noisebench::PluginBuilder& builder);              \
+  static const noisebench_descriptor* noisebench_plugin_entry_impl_() {                     \
     static const ::noisebench::detail::DescriptorHolder holder(&noisebench_define_plugin_); \
-    return holder.get();                                                                     \
-  }                                                                                          \
-  BOOST_DLL_ALIAS(noisebench_plugin_entry_impl_, noisebench_plugin_entry)                    \
+    return holder.get();                                                                    \
+  }                                                                                         \
+  BOOST_DLL_ALIAS(noisebench_plugin_entry_impl_, noisebench_plugin_entry)                   \
   static void noisebench_define_plugin_(::noisebench::PluginBuilder& builder)

@@ -42,8 +42,7 @@ class ProblemPort {
   virtual PortStatus info(ProblemInfo& out) noexcept = 0;
   virtual PortStatus evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) noexcept = 0;
   virtual PortStatus evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept = 0;
-  virtual PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng,
-                            const std::string& path) noexcept = 0;
+  virtual PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) noexcept = 0;
   /// Problem::neighbourhood: `published` says whether `out` holds a graph.
   virtual PortStatus neighbourhood(NeighbourhoodGraph& out, bool& published) noexcept = 0;
 
@@ -79,19 +78,18 @@ extern "C" {
 /// OptimizerPort* as void*) or null with a message in `error` (NUL-terminated,
 /// at most `error_size` bytes).
 /// `context` is the component's own `context` field.
-typedef void* (*noisebench_create_fn)(void* context, const char* params_json, char* error,
-                                      std::size_t error_size);
+typedef void* (*noisebench_create_fn)(void* context, const char* params_json, char* error, std::size_t error_size);
 /// Destroys a port returned by the matching create.
 typedef void (*noisebench_destroy_fn)(void* context, void* port);
 
 /// One component of a plugin library.
 struct noisebench_component {
-  std::uint32_t kind;         ///< a noisebench::ComponentKind
-  const char* name;           ///< stable lower_snake name users type in a matrix
-  const char* version;        ///< the component's own version
-  const char* description;    ///< one line
-  const char* schema_json;    ///< the parameter Schema as JSON text
-  void* context;              ///< handed back to create and destroy
+  std::uint32_t kind;       ///< a noisebench::ComponentKind
+  const char* name;         ///< stable lower_snake name users type in a matrix
+  const char* version;      ///< the component's own version
+  const char* description;  ///< one line
+  const char* schema_json;  ///< the parameter Schema as JSON text
+  void* context;            ///< handed back to create and destroy
   noisebench_create_fn create;
   noisebench_destroy_fn destroy;
 };

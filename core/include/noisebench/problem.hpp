@@ -67,8 +67,7 @@ class Problem {
 
   /// Optional: writes a JSON description of one evaluation (a trajectory for
   /// the robot task) of candidate `x` to `path`. Default: not supported.
-  virtual void record(const Eigen::Ref<const Eigen::VectorXd>& /*x*/, Rng& /*rng*/,
-                      const std::string& /*path*/) {
+  virtual void record(const Eigen::Ref<const Eigen::VectorXd>& /*x*/, Rng& /*rng*/, const std::string& /*path*/) {
     throw EvaluationError("this problem cannot record an evaluation");
   }
 

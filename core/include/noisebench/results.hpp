@@ -39,7 +39,7 @@ struct RunRecord {
   std::string problem, noise, optimizer;  ///< labels
   int run = 0;
   std::uint64_t seed = 0;
-  std::string status = "ok";              ///< ok | failed | crashed
+  std::string status = "ok";  ///< ok | failed | crashed
   std::int64_t evaluations = 0;
   std::int64_t budget = 0;
   std::int64_t iterations = 0;
@@ -47,11 +47,11 @@ struct RunRecord {
   double believed = 0.0;                  ///< the optimizer's own value for its recommendation
   std::optional<double> population_mean;  ///< mean believed value of the final population
   std::vector<double> recommendation;
-  std::string assessment;                 ///< "true_value" | "reevaluate"
-  std::string trace;                      ///< path of the trace, relative to the store
+  std::string assessment;  ///< "true_value" | "reevaluate"
+  std::string trace;       ///< path of the trace, relative to the store
   double wall_s = 0.0;
-  std::string error;                      ///< when not ok
-  std::string message;                    ///< the optimizer's termination message (OptimizerResult::message)
+  std::string error;    ///< when not ok
+  std::string message;  ///< the optimizer's termination message (OptimizerResult::message)
 
   nlohmann::json to_json() const;
   static RunRecord from_json(const nlohmann::json& j);
@@ -81,24 +81,25 @@ struct StoreLayout {
   static StoreLayout read(const std::filesystem::path& dir);
   /// The layout of parsed cells.json and matrix.json documents (null: absent);
   /// ConfigError naming `where` when cells.json is malformed.
-  static StoreLayout from_documents(const nlohmann::json& cells, const nlohmann::json& matrix, const std::string& where);
+  static StoreLayout from_documents(const nlohmann::json& cells, const nlohmann::json& matrix,
+                                    const std::string& where);
   /// Cells x runs, or 0 when unknown.
   std::size_t expected() const noexcept { return cells && runs ? *cells * static_cast<std::size_t>(*runs) : 0; }
 };
 
 /// runs.jsonl checked line by line.
 struct StoreContents {
-  std::vector<RunRecord> runs;          ///< valid records, one per (cell, run), sorted by (cell, run)
-  std::vector<std::size_t> run_lines;   ///< line number of each of `runs`
-  std::vector<BadLine> bad;             ///< refused lines, in line order
-  std::vector<BadLine> copies;          ///< identical copies of a kept record (harmless; resume moves them)
-  std::optional<BadLine> torn;          ///< a last line without newline: a write in progress or cut short
-  std::size_t expected = 0;             ///< cells x runs of the layout (0: unknown)
+  std::vector<RunRecord> runs;         ///< valid records, one per (cell, run), sorted by (cell, run)
+  std::vector<std::size_t> run_lines;  ///< line number of each of `runs`
+  std::vector<BadLine> bad;            ///< refused lines, in line order
+  std::vector<BadLine> copies;         ///< identical copies of a kept record (harmless; resume moves them)
+  std::optional<BadLine> torn;         ///< a last line without newline: a write in progress or cut short
+  std::size_t expected = 0;            ///< cells x runs of the layout (0: unknown)
 };
 
 /// How a reader treats bad lines.
 struct ReadOptions {
-  bool skip_bad = false;                  ///< read without them instead of refusing the store
+  bool skip_bad = false;                      ///< read without them instead of refusing the store
   std::vector<std::string>* notes = nullptr;  ///< receives "skipped N bad lines ..." and the like
   bool traces = false;  ///< also check each record's trace file (missing or damaged is bad; skipped: trace cleared)
 };
@@ -115,8 +116,7 @@ class ResultsStore {
   /// Creates `dir` for `matrix`, or reopens it when `resume` is set.
   /// Throws ConfigError when the directory already holds results and
   /// `resume` is not set, or when `resume` finds a different matrix.
-  ResultsStore(const std::filesystem::path& dir, const Matrix& matrix, bool resume,
-               const nlohmann::json& manifest);
+  ResultsStore(const std::filesystem::path& dir, const Matrix& matrix, bool resume, const nlohmann::json& manifest);
   ~ResultsStore();
 
   ResultsStore(const ResultsStore&) = delete;

@@ -52,8 +52,7 @@ constexpr std::uint64_t hash_string(std::string_view s) noexcept {
 }
 
 /// The seed of one run: a hash of the matrix seed, the cell key and the run index.
-constexpr std::uint64_t run_seed(std::uint64_t matrix_seed, std::string_view cell_key,
-                                 std::uint64_t run) noexcept {
+constexpr std::uint64_t run_seed(std::uint64_t matrix_seed, std::string_view cell_key, std::uint64_t run) noexcept {
   return mix64(mix64(matrix_seed ^ mix64(hash_string(cell_key))) ^ mix64(run + 0x51ED2705ULL));
 }
 

@@ -32,14 +32,11 @@ enum class Sense { minimize, maximize };
 std::string_view to_string(Sense sense) noexcept;
 
 /// True when `a` is strictly better than `b` under `sense`.
-constexpr bool better(Sense sense, double a, double b) noexcept {
-  return sense == Sense::minimize ? a < b : a > b;
-}
+constexpr bool better(Sense sense, double a, double b) noexcept { return sense == Sense::minimize ? a < b : a > b; }
 
 /// The worst possible value under `sense` (+inf when minimising).
 constexpr double worst_value(Sense sense) noexcept {
-  return sense == Sense::minimize ? std::numeric_limits<double>::infinity()
-                                  : -std::numeric_limits<double>::infinity();
+  return sense == Sense::minimize ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
 }
 
 /// An axis-aligned box [lower, upper] (element-wise).

@@ -66,8 +66,8 @@ Settings Settings::from_json(const std::string& name, const nlohmann::json& p) {
   s.alpha_evaluations = p.at("alpha_evaluations").get<double>();
   s.max_evaluations = p.at("max_evaluations").get<int>();
   if (s.population_size && *s.population_size < 2) {
-    throw ParameterError(fmt::format("{}: population_size must be an integer in [2, 1000000], got {}", name,
-                                     *s.population_size));
+    throw ParameterError(
+        fmt::format("{}: population_size must be an integer in [2, 1000000], got {}", name, *s.population_size));
   }
   return s;
 }
@@ -111,8 +111,9 @@ void CmaEs::check(const ProblemInfo& info) const {
   }
   for (Eigen::Index i = 0; i < box->size(); ++i) {
     if (!std::isfinite(box->lower[i]) || !std::isfinite(box->upper[i]) || box->lower[i] > box->upper[i]) {
-      throw ConfigError(fmt::format("needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}",
-                                    box->lower[i], box->upper[i], i));
+      throw ConfigError(
+          fmt::format("needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}",
+                      box->lower[i], box->upper[i], i));
     }
   }
   if (info.dimension < 1) {
@@ -132,7 +133,7 @@ class Run {
     m_.resize(n_);
     for (int i = 0; i < n_; ++i) {
       m_[i] = s.initial_mean == InitialMean::centre ? 0.5 * (box.lower[i] + box.upper[i])
-                                                     : ctx.init.uniform(box.lower[i], box.upper[i]);
+                                                    : ctx.init.uniform(box.lower[i], box.upper[i]);
     }
     double width = box.width().mean();
     if (!(width > 0.0)) width = 1.0;  // a degenerate box: a unit step, documented
@@ -203,9 +204,10 @@ class Run {
     r.population = X_.leftCols(keep);
     r.population_believed = f_.head(keep);
     if (s_.uncertainty_handling) {
-      why += fmt::format("; uncertainty: s_bar {:.6g}, max s_bar {:.6g}, treated {} of {} generations, {} re-evaluations, "
-                         "evaluations per candidate {:.6g}",
-                         s_bar_, max_s_bar_, treated_, measured_, reevaluations_, evals_per_candidate_);
+      why += fmt::format(
+          "; uncertainty: s_bar {:.6g}, max s_bar {:.6g}, treated {} of {} generations, {} re-evaluations, "
+          "evaluations per candidate {:.6g}",
+          s_bar_, max_s_bar_, treated_, measured_, reevaluations_, evals_per_candidate_);
     }
     r.message = why;
     return r;

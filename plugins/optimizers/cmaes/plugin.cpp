@@ -25,10 +25,10 @@ Param formula_default(Param p) {
 
 Schema schema() {
   Schema s;
-  s.add(formula_default(Param::integer("population_size", 0,
-                       "offspring per generation lambda (one batch); absent: 4 + floor(3 ln n)")
-            .at_least(2)
-            .at_most(1000000)));
+  s.add(formula_default(
+      Param::integer("population_size", 0, "offspring per generation lambda (one batch); absent: 4 + floor(3 ln n)")
+          .at_least(2)
+          .at_most(1000000)));
   s.add(Param::number("sigma0", 0.3, "initial step size as a fraction of the mean width of the initialisation box")
             .above(0.0)
             .at_most(10.0));
@@ -42,13 +42,13 @@ Schema schema() {
   s.add(Param::number("tol_x", 1e-12, "stop when sigma * max_i sqrt(C_ii) falls below this (0: never)").at_least(0.0));
   s.add(Param::boolean("uncertainty_handling", false,
                        "UH-CMA-ES: re-evaluate some offspring, measure rank changes, treat the uncertainty"));
-  s.add(formula_default(Param::number("reevaluation_rate", 0.0,
-                      "r_lambda: offspring re-evaluated per generation, as a fraction of lambda (absent: max(0.1, 2 / "
-                      "lambda))")
-            .at_least(0.0)
-            .at_most(1.0)));
-  s.add(Param::number("epsilon", 1e-7,
-                      "a re-evaluation is made at x + epsilon sigma N(0, C) (0: at x itself)")
+  s.add(formula_default(
+      Param::number("reevaluation_rate", 0.0,
+                    "r_lambda: offspring re-evaluated per generation, as a fraction of lambda (absent: max(0.1, 2 / "
+                    "lambda))")
+          .at_least(0.0)
+          .at_most(1.0)));
+  s.add(Param::number("epsilon", 1e-7, "a re-evaluation is made at x + epsilon sigma N(0, C) (0: at x itself)")
             .at_least(0.0)
             .at_most(1.0));
   s.add(Param::number("theta", 0.2, "rank-change limit: the theta/2 quantile of the possible rank changes")
@@ -57,10 +57,11 @@ Schema schema() {
   s.add(Param::number("c_s", 0.3, "learning rate of the smoothed measurement s_bar <- (1 - c_s) s_bar + c_s s")
             .above(0.0)
             .at_most(1.0));
-  s.add(formula_default(
-      Param::number("alpha_sigma", 0.0, "treatment: sigma <- alpha_sigma sigma while s_bar > 0 (absent: 1 + 2 / (n + 10))")
-          .above(1.0)
-          .at_most(10.0)));
+  s.add(
+      formula_default(Param::number("alpha_sigma", 0.0,
+                                    "treatment: sigma <- alpha_sigma sigma while s_bar > 0 (absent: 1 + 2 / (n + 10))")
+                          .above(1.0)
+                          .at_most(10.0)));
   s.add(Param::choice("treatment", "evaluations", {"evaluations", "sigma"},
                       "s_bar > 0: more evaluations per candidate (up to max_evaluations, fewer again when s_bar < 0), "
                       "or sigma <- alpha_sigma sigma"));
@@ -80,9 +81,8 @@ Schema schema() {
 namespace {
 
 noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
-  return [name = std::move(name)](const nlohmann::json& p) {
-    return std::make_unique<noisebench::cmaes::CmaEs>(name, p);
-  };
+  return
+      [name = std::move(name)](const nlohmann::json& p) { return std::make_unique<noisebench::cmaes::CmaEs>(name, p); };
 }
 
 }  // namespace

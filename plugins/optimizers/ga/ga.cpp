@@ -47,12 +47,12 @@ OptimizerResult Ga::run(Objective& objective, RunContext& ctx) {
   Rng& rng = ctx.algorithm;
 
   // ---- everything the loop touches, allocated once ----
-  Eigen::MatrixXd pool(d, 2 * p);      // parents | children
-  Eigen::VectorXd believed(2 * p);     // believed value of each pool member
-  Eigen::MatrixXd next(d, p);          // survival target
+  Eigen::MatrixXd pool(d, 2 * p);   // parents | children
+  Eigen::VectorXd believed(2 * p);  // believed value of each pool member
+  Eigen::MatrixXd next(d, p);       // survival target
   Eigen::VectorXd next_believed(p);
-  Eigen::VectorXd again(p);            // the parents' new evaluations
-  Eigen::VectorXd spare(d);            // second child of the last pair when P is odd
+  Eigen::VectorXd again(p);  // the parents' new evaluations
+  Eigen::VectorXd spare(d);  // second child of the last pair when P is odd
   std::vector<Accumulator> history(reevaluate ? 2 * p : 0);
   std::vector<Accumulator> next_history(reevaluate ? p : 0);
   for (auto& h : history) h.reserve(agg, static_cast<std::size_t>(history_capacity(objective.budget(), p)));
@@ -88,7 +88,7 @@ OptimizerResult Ga::run(Objective& objective, RunContext& ctx) {
   };
 
   const auto report = [&](std::int64_t iteration, double positions_mean) {
-    const IterationReport r{iteration,   objective.used(), pool.col(0), believed[0], believed.head(parents).mean(),
+    const IterationReport r{iteration,     objective.used(), pool.col(0), believed[0], believed.head(parents).mean(),
                             positions_mean};
     ctx.observer.on_iteration(r);
   };
@@ -106,7 +106,8 @@ OptimizerResult Ga::run(Objective& objective, RunContext& ctx) {
 
   // Fills columns [P, 2P) with P children of the current parents.
   const auto breed = [&]() {
-    if (s_.selection == Selection::roulette) wheel.set(believed.head(p), sense, s_.roulette_epsilon, s_.roulette_transform);
+    if (s_.selection == Selection::roulette)
+      wheel.set(believed.head(p), sense, s_.roulette_epsilon, s_.roulette_transform);
     for (Eigen::Index j = 0; j < p; j += 2) {
       const Eigen::Index a = select();
       const Eigen::Index b = select();

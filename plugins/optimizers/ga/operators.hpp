@@ -116,9 +116,7 @@ inline void mutate(VectorRef x, const Mutation& m, Rng& rng) noexcept {
 }
 
 /// Moves `x` onto the nearest point of `box` (per coordinate).
-inline void clamp_to(VectorRef x, const Box& box) noexcept {
-  x = x.cwiseMax(box.lower).cwiseMin(box.upper);
-}
+inline void clamp_to(VectorRef x, const Box& box) noexcept { x = x.cwiseMax(box.lower).cwiseMin(box.upper); }
 
 /// Survival: sorts the first `keep` entries of `order` (which must hold room
 /// for `values.size()` indices) to the indices of the best `keep` of `values`,

@@ -18,7 +18,9 @@ namespace noisebench::ga {
 
 Schema schema() {
   Schema s;
-  s.add(Param::integer("population_size", 20, "parents P; each generation breeds P children").at_least(2).at_most(1000000));
+  s.add(Param::integer("population_size", 20, "parents P; each generation breeds P children")
+            .at_least(2)
+            .at_most(1000000));
   s.add(Param::number("crossover_probability", 0.6, "probability pc that a pair of parents is crossed over")
             .at_least(0.0)
             .at_most(1.0));
@@ -88,8 +90,9 @@ void Ga::check(const ProblemInfo& info) const {
   const Box* box = info.initialisation_box();
   if (box == nullptr) {
     // The host prefixes check() messages with the component's name.
-    throw ConfigError("needs a bounded problem or an initialisation box to draw its initial population, "
-                      "and this problem has neither");
+    throw ConfigError(
+        "needs a bounded problem or an initialisation box to draw its initial population, "
+        "and this problem has neither");
   }
   if (info.dimension < 1 || box->size() != info.dimension) {
     throw ConfigError("the problem's initialisation box has " + std::to_string(box->size()) +

@@ -105,8 +105,7 @@ inline void rank_weights(const ConstValuesRef& values, Sense sense, std::vector<
 class RouletteWheel {
  public:
   /// Allocates room for `capacity` candidates (the population size).
-  explicit RouletteWheel(Eigen::Index capacity)
-      : cumulative_(capacity), order_(static_cast<std::size_t>(capacity)) {}
+  explicit RouletteWheel(Eigen::Index capacity) : cumulative_(capacity), order_(static_cast<std::size_t>(capacity)) {}
 
   /// Prepares the wheel for `values` (size <= capacity) with the default
   /// (`scaled`) transform. No allocation.

@@ -65,7 +65,8 @@ std::vector<Algorithm> build_table() {
 // Every name NLopt knows, accepted or not, for the refusal messages.
 std::vector<std::string> every_nlopt_name() {
   std::vector<std::string> out;
-  for (int i = 0; i < NLOPT_NUM_ALGORITHMS; ++i) out.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i)));
+  for (int i = 0; i < NLOPT_NUM_ALGORITHMS; ++i)
+    out.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i)));
   return out;
 }
 
@@ -132,7 +133,8 @@ const Algorithm& find_local_algorithm(const std::string& name, const std::string
     for (const auto& b : algorithms()) {
       if (!b.global && !b.needs_local) locals.push_back(b.name);
     }
-    throw ParameterError(subject + ": local_algorithm must be a local algorithm that needs no local optimizer itself (" +
+    throw ParameterError(subject +
+                         ": local_algorithm must be a local algorithm that needs no local optimizer itself (" +
                          one_of(locals).substr(3) + "), got " + quoted(name));
   }
   return a;

@@ -25,10 +25,10 @@ namespace noisebench::nlopt_plugin {
 
 /// One derivative-free NLopt algorithm.
 struct Algorithm {
-  nlopt::algorithm id;  ///< NLopt's enum value
-  std::string name;     ///< NLopt's short name, e.g. "GN_CRS2_LM"
-  std::string title;    ///< NLopt's one-line description
-  bool global = false;  ///< GN_*: needs finite bounds (the initialisation box on unbounded problems)
+  nlopt::algorithm id;       ///< NLopt's enum value
+  std::string name;          ///< NLopt's short name, e.g. "GN_CRS2_LM"
+  std::string title;         ///< NLopt's one-line description
+  bool global = false;       ///< GN_*: needs finite bounds (the initialisation box on unbounded problems)
   bool needs_local = false;  ///< takes a local optimizer (GN_MLSL, GN_MLSL_LDS, LN_AUGLAG, LN_AUGLAG_EQ)
   bool stochastic = false;   ///< draws from NLopt's random stream (seeded per run)
 };

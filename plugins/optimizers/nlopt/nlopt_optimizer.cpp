@@ -26,11 +26,11 @@ struct Bridge {
   Objective* objective = nullptr;
   nlopt::opt* opt = nullptr;
   Observer* observer = nullptr;
-  double sign = 1.0;          // NLopt minimises sign * observed value
-  Eigen::MatrixXd x;          // the one-column batch
-  Eigen::VectorXd f;          // its observed value
-  Eigen::VectorXd best_x;     // best point observed so far
-  double best = HUGE_VAL;     // its value, times sign
+  double sign = 1.0;       // NLopt minimises sign * observed value
+  Eigen::MatrixXd x;       // the one-column batch
+  Eigen::VectorXd f;       // its observed value
+  Eigen::VectorXd best_x;  // best point observed so far
+  double best = HUGE_VAL;  // its value, times sign
   bool any = false;
   std::int64_t report_every = 1;
   std::int64_t reported_at = 0;  // evaluations at the last report
@@ -46,8 +46,8 @@ struct Bridge {
   void report() noexcept {
     if (!any) return;
     const std::int64_t used = objective->used();
-    IterationReport r{used, used, best_x, sign * best, kNaN,
-                      window_count > 0 ? window_sum / static_cast<double>(window_count) : kNaN};
+    IterationReport r{used,        used, best_x,
+                      sign * best, kNaN, window_count > 0 ? window_sum / static_cast<double>(window_count) : kNaN};
     observer->on_iteration(r);
     reported_at = used;
     window_sum = 0.0;
@@ -118,13 +118,20 @@ double get_tolerance(const nlohmann::json& p, const char* name) { return p.at(na
 
 std::string result_text(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "budget exhausted (maxeval reached)";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    default: return nlopt_result_to_string(static_cast<nlopt_result>(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "budget exhausted (maxeval reached)";
+    case nlopt::MAXTIME_REACHED:
+      return "maxtime reached";
+    default:
+      return nlopt_result_to_string(static_cast<nlopt_result>(r));
   }
 }
 
@@ -140,9 +147,10 @@ Settings Settings::from_json(const nlohmann::json& p, const std::string& subject
     // NLopt's own default local optimizer for GN_MLSL and LN_AUGLAG is COBYLA.
     s.local = &find_local_algorithm(local.empty() ? "LN_COBYLA" : local, subject);
   } else if (!local.empty()) {
-    throw ParameterError(subject + ": local_algorithm must be empty for " + s.algorithm->name +
-                         ", which takes no local optimizer (only GN_MLSL, GN_MLSL_LDS, LN_AUGLAG and LN_AUGLAG_EQ do), got \"" +
-                         local + "\"");
+    throw ParameterError(
+        subject + ": local_algorithm must be empty for " + s.algorithm->name +
+        ", which takes no local optimizer (only GN_MLSL, GN_MLSL_LDS, LN_AUGLAG and LN_AUGLAG_EQ do), got \"" + local +
+        "\"");
   }
   s.start = p.at("start").get<std::string>() == "random" ? Start::random : Start::center;
   s.population = p.at("population").get<int>();

@@ -54,12 +54,12 @@ struct Settings {
   const Algorithm* algorithm = nullptr;
   const Algorithm* local = nullptr;  ///< for algorithms that take one; never null for them
   Start start = Start::center;
-  int population = 0;        ///< 0: NLopt's default
-  double initial_step = 0;   ///< 0: NLopt's default (a quarter of the box on unbounded problems)
+  int population = 0;       ///< 0: NLopt's default
+  double initial_step = 0;  ///< 0: NLopt's default (a quarter of the box on unbounded problems)
   double xtol_rel = 0, xtol_abs = 0, ftol_rel = 0, ftol_abs = 0;  ///< 0: off
-  double local_xtol_rel = 0, local_ftol_rel = 0;                 ///< tolerances of the local searches
-  std::vector<std::pair<std::string, double>> params;  ///< nlopt_set_param values, sorted by name
-  std::int64_t report_every = 1;                        ///< observer report period in evaluations
+  double local_xtol_rel = 0, local_ftol_rel = 0;                  ///< tolerances of the local searches
+  std::vector<std::pair<std::string, double>> params;             ///< nlopt_set_param values, sorted by name
+  std::int64_t report_every = 1;                                  ///< observer report period in evaluations
 
   /// Reads resolved parameters (every schema parameter present). Throws
   /// ParameterError for a bad algorithm, local algorithm or nlopt_params entry.

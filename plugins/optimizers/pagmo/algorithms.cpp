@@ -106,8 +106,7 @@ bool force_bounds(const json& o, const Setup& s) {
   return o.contains("force_bounds") ? o.at("force_bounds").get<bool>() : s.bounded;
 }
 
-std::function<std::int64_t(const Setup&, const json&)> times_population(std::int64_t k,
-                                                                          std::int64_t k_stochastic) {
+std::function<std::int64_t(const Setup&, const json&)> times_population(std::int64_t k, std::int64_t k_stochastic) {
   return [k, k_stochastic](const Setup& s, const json&) { return (s.stochastic ? k_stochastic : k) * s.population; };
 }
 
@@ -204,16 +203,15 @@ std::vector<AlgorithmSpec> make_table() {
     a.options = {
         range(number("F", 0.8, "weight coefficient"), 0, 1),
         range(number("CR", 0.9, "crossover probability"), 0, 1),
-        range(integer("variant", 2, "mutation variant: 1 best/1/exp ... 10 rand-to-best/1/bin (pagmo2's list)"), 1,
-              10),
+        range(integer("variant", 2, "mutation variant: 1 best/1/exp ... 10 rand-to-best/1/bin (pagmo2's list)"), 1, 10),
         at_least(number("ftol", 1e-6, "stop when the population's fitness spread falls below"), 0),
         at_least(number("xtol", 1e-6, "stop when the population's spread in x falls below"), 0),
     };
     a.min_population = 5;
     a.per_generation = times_population(1, 1);
     a.make = [](const json& o, const Setup&, std::uint64_t gen, unsigned seed) {
-      return pagmo::algorithm{pagmo::de(gen_of(gen), num(o, "F"), num(o, "CR"), uns(o, "variant"), num(o, "ftol"),
-                                        num(o, "xtol"), seed)};
+      return pagmo::algorithm{
+          pagmo::de(gen_of(gen), num(o, "F"), num(o, "CR"), uns(o, "variant"), num(o, "ftol"), num(o, "xtol"), seed)};
     };
     t.push_back(std::move(a));
   }
@@ -240,8 +238,8 @@ std::vector<AlgorithmSpec> make_table() {
     a.per_generation = times_population(1, 1);
     a.make = [](const json& o, const Setup&, std::uint64_t gen, unsigned seed) {
       return pagmo::algorithm{pagmo::de1220(gen_of(gen), o.at("allowed_variants").get<std::vector<unsigned>>(),
-                                            uns(o, "variant_adptv"), num(o, "ftol"), num(o, "xtol"),
-                                            flag(o, "memory"), seed)};
+                                            uns(o, "variant_adptv"), num(o, "ftol"), num(o, "xtol"), flag(o, "memory"),
+                                            seed)};
     };
     t.push_back(std::move(a));
   }
@@ -398,8 +396,7 @@ std::vector<AlgorithmSpec> make_table() {
         throw option_error(subject, "param_m", "be in [1, 100] for polynomial mutation", o.at("param_m"));
       }
       if (str(o, "mutation") != "polynomial" && pm > 1) {
-        throw option_error(subject, "param_m", "be in [0, 1] for " + str(o, "mutation") + " mutation",
-                           o.at("param_m"));
+        throw option_error(subject, "param_m", "be in [0, 1] for " + str(o, "mutation") + " mutation", o.at("param_m"));
       }
     };
     a.make = [](const json& o, const Setup&, std::uint64_t gen, unsigned seed) {
@@ -450,8 +447,8 @@ std::vector<AlgorithmSpec> make_table() {
         or_auto(range(number("eta_mu", -1, "learning rate of the mean (-1: automatic)"), 0, 1, true)),
         or_auto(range(number("eta_sigma", -1, "learning rate of the step size (-1: automatic)"), 0, 1, true)),
         or_auto(range(number("eta_b", -1, "learning rate of the covariance (-1: automatic)"), 0, 1, true)),
-        or_auto(range(number("sigma0", -1, "initial step size, a fraction of the box width (-1: automatic)"), 0, 1,
-                      true)),
+        or_auto(
+            range(number("sigma0", -1, "initial step size, a fraction of the box width (-1: automatic)"), 0, 1, true)),
         at_least(number("ftol", 1e-6, "stop when the population's fitness spread falls below"), 0),
         at_least(number("xtol", 1e-6, "stop when the step falls below"), 0),
         boolean("memory", false, "keep the adapted state between evolve calls"),
@@ -561,8 +558,8 @@ nlohmann::json resolve_options(const AlgorithmSpec& a, const nlohmann::json& giv
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
       throw ParameterError(subject + ": options." + it.key() + " must be an option of " + a.name +
-                           (list.empty() ? " (it has none)" : " (" + list + ")") + ", got " +
-                           show_value(it.value()) + did_you_mean(it.key(), names));
+                           (list.empty() ? " (it has none)" : " (" + list + ")") + ", got " + show_value(it.value()) +
+                           did_you_mean(it.key(), names));
     }
     const json& v = it.value();
     const std::string rule = o->rule();
@@ -572,7 +569,8 @@ nlohmann::json resolve_options(const AlgorithmSpec& a, const nlohmann::json& giv
         out[o->name] = v;
         break;
       case OptionType::choice:
-        if (!v.is_string() || std::find(o->choices.begin(), o->choices.end(), v.get<std::string>()) == o->choices.end()) {
+        if (!v.is_string() ||
+            std::find(o->choices.begin(), o->choices.end(), v.get<std::string>()) == o->choices.end()) {
           throw ParameterError(subject + ": options." + o->name + " must " + rule + ", got " + show_value(v) +
                                (v.is_string() ? did_you_mean(v.get<std::string>(), o->choices) : ""));
         }
@@ -618,7 +616,8 @@ std::string algorithm_table(const std::string& indent) {
       s += " [";
       for (std::size_t i = 0; i < a.options.size(); ++i) {
         const auto& o = a.options[i];
-        s += (i ? ", " : "") + o.name + "=" + (o.pagmo_default.is_null() ? std::string("auto") : o.pagmo_default.dump());
+        s +=
+            (i ? ", " : "") + o.name + "=" + (o.pagmo_default.is_null() ? std::string("auto") : o.pagmo_default.dump());
       }
       s += "]";
     }

@@ -83,8 +83,7 @@ struct AlgorithmSpec {
   std::function<std::int64_t(const Setup&, const nlohmann::json& options)> per_generation;
   /// Builds the algorithm from resolved options; `amount` is the number of
   /// generations (or max_fevals for compass_search; unused for the schedule).
-  std::function<pagmo::algorithm(const nlohmann::json& options, const Setup&, std::uint64_t amount,
-                                 unsigned seed)>
+  std::function<pagmo::algorithm(const nlohmann::json& options, const Setup&, std::uint64_t amount, unsigned seed)>
       make;
   /// Rules across options (e.g. stop_range < start_range); throws ParameterError.
   std::function<void(const nlohmann::json& options, const std::string& subject)> cross_check;
@@ -110,8 +109,7 @@ const AlgorithmSpec& find_algorithm(const std::string& name, const std::string& 
 /// option whose default depends on the problem stays absent unless given).
 /// Throws ParameterError "<subject>: options.<name> must <rule>, got <value>",
 /// with "did you mean" for an unknown name.
-nlohmann::json resolve_options(const AlgorithmSpec& algorithm, const nlohmann::json& given,
-                               const std::string& subject);
+nlohmann::json resolve_options(const AlgorithmSpec& algorithm, const nlohmann::json& given, const std::string& subject);
 
 /// The option table for `noisebench describe`, one line per algorithm.
 std::string algorithm_table(const std::string& indent);

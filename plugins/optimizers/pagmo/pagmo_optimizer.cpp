@@ -217,7 +217,8 @@ Settings Settings::from_json(const nlohmann::json& p, const std::string& subject
 
 std::int64_t Settings::population_size() const {
   if (population > 0) return population;
-  if (algorithm->name == "gaco") return std::max<std::int64_t>(kDefaultPopulation, options.at("ker").get<std::int64_t>());
+  if (algorithm->name == "gaco")
+    return std::max<std::int64_t>(kDefaultPopulation, options.at("ker").get<std::int64_t>());
   return kDefaultPopulation;
 }
 
@@ -257,9 +258,9 @@ void PagmoOptimizer::check(const ProblemInfo& info) const {
   } catch (const std::exception& e) {
     const std::string why = reason(e);
     const bool refused_stochastic = stochastic && why.find("stochastic") != std::string::npos;
-    throw ConfigError(subject_ + ": pagmo2's " + a.name + " refuses the problem: " + why +
-                      (refused_stochastic ? " (the problem is stochastic; stochastic: \"no\" runs it as if it were not)"
-                                          : ""));
+    throw ConfigError(
+        subject_ + ": pagmo2's " + a.name + " refuses the problem: " + why +
+        (refused_stochastic ? " (the problem is stochastic; stochastic: \"no\" runs it as if it were not)" : ""));
   }
 }
 

@@ -51,11 +51,11 @@ enum class Stochastic { automatic, yes, no };
 /// The resolved parameters of one `pagmo` component.
 struct Settings {
   const AlgorithmSpec* algorithm = nullptr;
-  nlohmann::json options;          ///< resolved: every option with a fixed default present
-  std::int64_t population = 0;     ///< 0: automatic (20; gaco: its ker)
+  nlohmann::json options;       ///< resolved: every option with a fixed default present
+  std::int64_t population = 0;  ///< 0: automatic (20; gaco: its ker)
   Stochastic stochastic = Stochastic::automatic;
-  std::int64_t report_every = 1;   ///< observer report period in generations
-  bool pagmo_tolerances = false;   ///< keep pagmo2's ftol / xtol defaults (else 0: the budget stops)
+  std::int64_t report_every = 1;  ///< observer report period in generations
+  bool pagmo_tolerances = false;  ///< keep pagmo2's ftol / xtol defaults (else 0: the budget stops)
 
   /// Reads resolved parameters. Throws ParameterError for a bad algorithm,
   /// option or population size.

@@ -41,8 +41,7 @@ Schema schema() {
   return s;
 }
 
-void add(noisebench::PluginBuilder& plugin, const std::string& name, const std::string& description,
-         const Schema& s) {
+void add(noisebench::PluginBuilder& plugin, const std::string& name, const std::string& description, const Schema& s) {
   plugin.optimizer(name, "1.0.0", description, s, [name](const nlohmann::json& p) {
     return std::make_unique<noisebench::pagmo_plugin::PagmoOptimizer>(p, name);
   });
@@ -63,7 +62,8 @@ NOISEBENCH_PLUGIN(plugin) {
   add(plugin, "sade", "pagmo2's self-adaptive differential evolution (jDE)", s.with_defaults({{"algorithm", "sade"}}));
   add(plugin, "de1220", "pagmo2's self-adaptive DE that adapts the variant too",
       s.with_defaults({{"algorithm", "de1220"}}));
-  add(plugin, "pagmo_pso", "pagmo2's PSO (constriction, lbest ring), swarm 20", s.with_defaults({{"algorithm", "pso"}}));
+  add(plugin, "pagmo_pso", "pagmo2's PSO (constriction, lbest ring), swarm 20",
+      s.with_defaults({{"algorithm", "pso"}}));
   add(plugin, "pagmo_pso_gen", "pagmo2's generational PSO (one batch per generation)",
       s.with_defaults({{"algorithm", "pso_gen"}}));
 }

@@ -58,8 +58,9 @@ Schema schema() {
                       "dimensions"));
   s.add(Param::boolean("reevaluate", false,
                        "re-evaluate every personal best each iteration (2N evaluations) and aggregate its history"));
-  s.add(Param::aggregate("aggregate", "mean",
-                         "with reevaluate: worst, best, mean, median or {\"power\": s} over a personal best's history"));
+  s.add(
+      Param::aggregate("aggregate", "mean",
+                       "with reevaluate: worst, best, mean, median or {\"power\": s} over a personal best's history"));
   return s;
 }
 
@@ -77,9 +78,7 @@ Schema er_schema() {
 namespace {
 
 noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
-  return [name = std::move(name)](const nlohmann::json& p) {
-    return std::make_unique<noisebench::pso::Pso>(name, p);
-  };
+  return [name = std::move(name)](const nlohmann::json& p) { return std::make_unique<noisebench::pso::Pso>(name, p); };
 }
 
 }  // namespace
@@ -115,7 +114,6 @@ NOISEBENCH_PLUGIN(plugin) {
                    er_schema(), factory("pso_er"));
   plugin.optimizer("pso_ocba", "1.0.0",
                    "PSO with OCBA (Bartz-Beielstein et al. 2007): n0 samples per position, extra samples by OCBA",
-                   ocba_schema(), [](const nlohmann::json& p) {
-                     return std::make_unique<noisebench::pso::PsoOcba>("pso_ocba", p);
-                   });
+                   ocba_schema(),
+                   [](const nlohmann::json& p) { return std::make_unique<noisebench::pso::PsoOcba>("pso_ocba", p); });
 }

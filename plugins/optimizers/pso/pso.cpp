@@ -275,8 +275,8 @@ class Sampler {
 
 }  // namespace
 
-void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p,
-                    const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng) noexcept {
+void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const std::vector<int>& nbest,
+                    const Settings& s, const Box* bounds, Rng& rng) noexcept {
   move_particles(x, v, p, p, nbest, s, bounds, Eigen::VectorXd(), rng, 0, x.cols());
 }
 
@@ -360,7 +360,7 @@ Settings Settings::from_json(const nlohmann::json& p) {
   s.neighbourhood_best =
       p.at("neighbourhood_best").get<std::string>() == "position" ? Attractor::position : Attractor::personal_best;
   s.coefficients = p.at("coefficients").get<std::string>() == "per_particle" ? Coefficients::per_particle
-                                                                              : Coefficients::per_dimension;
+                                                                             : Coefficients::per_dimension;
   // A proximity graph comes with a batch of the whole swarm; asynchronous
   // updates evaluate one particle at a time, so there is no graph to follow.
   if (s.topology == Topology::proximity && s.update == Update::asynchronous) {
@@ -388,9 +388,9 @@ void check_problem(const ProblemInfo& info) {
   }
   for (Eigen::Index j = 0; j < box->size(); ++j) {
     if (!std::isfinite(box->lower[j]) || !std::isfinite(box->upper[j]) || box->lower[j] > box->upper[j]) {
-      throw ConfigError(fmt::format(
-          "needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}", box->lower[j],
-          box->upper[j], j));
+      throw ConfigError(
+          fmt::format("needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}",
+                      box->lower[j], box->upper[j], j));
     }
   }
 }
@@ -461,11 +461,12 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   };
   auto report = [&](Eigen::Index positions) {
     const Eigen::Index b = best_index(believed, n, sense);
-    ctx.observer.on_iteration({result.iterations, objective.used(), p.col(b), believed[b], believed.mean(),
-                               fx.head(positions).mean()});
+    ctx.observer.on_iteration(
+        {result.iterations, objective.used(), p.col(b), believed[b], believed.mean(), fx.head(positions).mean()});
   };
-  auto stop_reason = [&]() { return objective.stopped() && objective.remaining() > 0 ? "evaluation failed"
-                                                                                     : "budget exhausted"; };
+  auto stop_reason = [&]() {
+    return objective.stopped() && objective.remaining() > 0 ? "evaluation failed" : "budget exhausted";
+  };
 
   // --- iteration 0: the initial positions become the personal bests ---------
   const EvalResult first = sampler.observe(objective, x, fx, sx);
@@ -485,8 +486,8 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
   if (!first.ok()) {
     // Partial swarm: the unevaluated particles have no personal best to report.
     const Eigen::Index b = best_index(believed, m0, sense);
-    ctx.observer.on_iteration({result.iterations, objective.used(), p.col(b), believed[b],
-                               believed.head(m0).mean(), fx.head(m0).mean()});
+    ctx.observer.on_iteration(
+        {result.iterations, objective.used(), p.col(b), believed[b], believed.head(m0).mean(), fx.head(m0).mean()});
     return finish(m0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
   }
   report(n);
@@ -513,8 +514,8 @@ OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
     Eigen::Index m = 0;
     bool more = true;
     for (Eigen::Index i = 0; i < n && more; ++i) {
-      nbest[static_cast<std::size_t>(i)] =
-          follow_positions ? hood.best_of(static_cast<int>(i), fx, sense) : hood.best_of(static_cast<int>(i), believed, sense);
+      nbest[static_cast<std::size_t>(i)] = follow_positions ? hood.best_of(static_cast<int>(i), fx, sense)
+                                                            : hood.best_of(static_cast<int>(i), believed, sense);
       move_particles(x, v, p, follow_positions ? x : p, nbest, s_, bounds, vmax, ctx.algorithm, i, i + 1);
       one.col(0) = x.col(i);
       const EvalResult moved = single.observe(objective, one, f1, s1);

@@ -96,7 +96,7 @@ struct Settings {
   Boundary boundary = Boundary::clamp_zero_velocity;
   bool reevaluate = false;
   Aggregation aggregate = Aggregation::mean();
-  int samples = 1;  ///< evaluations per position and iteration (pso_er's `samples`; 1 elsewhere)
+  int samples = 1;     ///< evaluations per position and iteration (pso_er's `samples`; 1 elsewhere)
   double v_max = 0.0;  ///< velocity clamp, fraction of the initialisation box's width (0: none)
   bool neighbourhood_self = true;
   Update update = Update::synchronous;
@@ -128,8 +128,8 @@ void initialise(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Box& init, const B
 /// per particle and dimension, then the boundary rule (bounded problems).
 /// `nbest[i]` is the column of p that particle i follows. Equivalent to the
 /// general form below with g = p, no velocity limit and every particle.
-void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p,
-                    const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng) noexcept;
+void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const std::vector<int>& nbest,
+                    const Settings& s, const Box* bounds, Rng& rng) noexcept;
 
 /// Moves particles first .. last - 1 once: particle i is pulled towards its
 /// personal best p.col(i) and its neighbourhood attractor g.col(nbest[i]) (g

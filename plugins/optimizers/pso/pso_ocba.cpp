@@ -67,10 +67,11 @@ Schema ocba_schema() {
                        "n0: samples of every new position each iteration, before OCBA (two give a variance)")
             .at_least(2)
             .at_most(1000000));
-  s.add(Param::integer("extra_samples", 60,
-                       "samples per iteration that OCBA allocates after the n0 samples (an iteration costs n0 N + this)")
-            .at_least(0)
-            .at_most(1000000000));
+  s.add(
+      Param::integer("extra_samples", 60,
+                     "samples per iteration that OCBA allocates after the n0 samples (an iteration costs n0 N + this)")
+          .at_least(0)
+          .at_most(1000000000));
   s.add(Param::integer("increment", 5, "delta: samples per OCBA allocation; the extra samples are spent in such steps")
             .at_least(1)
             .at_most(1000000));
@@ -88,18 +89,22 @@ Schema ocba_schema() {
 PsoOcba::PsoOcba(std::string name, const nlohmann::json& params)
     : name_(std::move(name)), s_(Settings::from_json(params)), o_(OcbaSettings::from_json(params)) {
   if (s_.topology == Topology::proximity) {
-    throw ParameterError(name_ + ": topology must be ring, global or von_neumann (proximity is for pso, pso_min, "
-                                 "pso_avg and pso_er), got \"proximity\"");
+    throw ParameterError(name_ +
+                         ": topology must be ring, global or von_neumann (proximity is for pso, pso_min, "
+                         "pso_avg and pso_er), got \"proximity\"");
   }
   if (s_.reevaluate) {
-    throw ParameterError(name_ + ": reevaluate must be false (OCBA decides which candidates are sampled again), got true");
+    throw ParameterError(name_ +
+                         ": reevaluate must be false (OCBA decides which candidates are sampled again), got true");
   }
   if (s_.update != Update::synchronous) {
-    throw ParameterError(name_ + ": update must be \"synchronous\" (OCBA allocates samples over the whole swarm's "
+    throw ParameterError(name_ +
+                         ": update must be \"synchronous\" (OCBA allocates samples over the whole swarm's "
                          "candidates), got \"asynchronous\"");
   }
   if (s_.neighbourhood_best != Attractor::personal_best) {
-    throw ParameterError(name_ + ": neighbourhood_best must be \"personal_best\" (OCBA ranks personal bests), got "
+    throw ParameterError(name_ +
+                         ": neighbourhood_best must be \"personal_best\" (OCBA ranks personal bests), got "
                          "\"position\"");
   }
   if (s_.aggregate.kind() != Aggregation::Kind::mean) {
@@ -197,8 +202,8 @@ OptimizerResult PsoOcba::run(Objective& objective, RunContext& ctx) {
         cvar[j] = std::max(st.variance(), o_.variance_floor);
         ccount[j] = st.n;
       }
-      const std::int64_t got = ocba.allocate({cmean.data(), k}, {cvar.data(), k}, {ccount.data(), k}, delta, sense,
-                                             {cextra.data(), k});
+      const std::int64_t got =
+          ocba.allocate({cmean.data(), k}, {cvar.data(), k}, {ccount.data(), k}, delta, sense, {cextra.data(), k});
       if (got == 0) {
         // Nothing uncertain: with one allocation over the swarm, nothing left to do
         // this iteration; by neighbourhood, only once every neighbourhood said so.

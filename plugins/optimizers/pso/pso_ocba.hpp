@@ -50,7 +50,7 @@ enum class OcbaScope { swarm, neighbourhood };
 
 /// pso_ocba's parameters beyond the PSO family's.
 struct OcbaSettings {
-  int initial_samples = 2;         ///< n0: samples of every new position
+  int initial_samples = 2;          ///< n0: samples of every new position
   std::int64_t extra_samples = 60;  ///< samples per iteration allocated by OCBA
   std::int64_t increment = 5;       ///< delta: samples per OCBA allocation
   OcbaScope scope = OcbaScope::swarm;

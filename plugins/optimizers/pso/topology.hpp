@@ -106,10 +106,7 @@ inline std::vector<int> neighbours(Topology topology, int i, int n, int k, bool 
       const int cols = n / rows;
       const int r = i / cols;
       const int c = i % cols;
-      out = {i,
-             ((r + rows - 1) % rows) * cols + c,
-             ((r + 1) % rows) * cols + c,
-             r * cols + (c + cols - 1) % cols,
+      out = {i, ((r + rows - 1) % rows) * cols + c, ((r + 1) % rows) * cols + c, r * cols + (c + cols - 1) % cols,
              r * cols + (c + 1) % cols};
       break;
     }
@@ -135,8 +132,7 @@ class Neighbourhood {
 
   /// `self`: whether each particle belongs to its own neighbourhood.
   Neighbourhood(Topology topology, int n, int k, bool self = true)
-      : topology_(topology), n_(n), self_(self || n == 1),
-        whole_(topology == Topology::global && (self || n == 1)) {
+      : topology_(topology), n_(n), self_(self || n == 1), whole_(topology == Topology::global && (self || n == 1)) {
     offsets_.reserve(static_cast<std::size_t>(n) + 1);
     offsets_.push_back(0);
     if (!whole_) {
@@ -184,8 +180,9 @@ class Neighbourhood {
   void annotate(std::string& message) const {
     if (topology_ != Topology::proximity) return;
     if (graph_moves_ == 0) {
-      message += "; topology proximity: the problem published no neighbourhood graph, so every move used the "
-                 "fallback ring with one neighbour on each side";
+      message +=
+          "; topology proximity: the problem published no neighbourhood graph, so every move used the "
+          "fallback ring with one neighbour on each side";
       return;
     }
     message += fmt::format(

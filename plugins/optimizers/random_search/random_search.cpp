@@ -6,7 +6,6 @@
 #include <noisebench/optimizer.hpp>
 #include <noisebench/plugin.hpp>
 
-
 namespace {
 
 using noisebench::Objective;

@@ -32,20 +32,20 @@ Variant variant_of(int id) {
     const int seed = id == 4 ? 3 : id == 18 ? 17 : id;
     double param = 0.0;
     if (id == 7 || id == 21 || id == 22) param = 1.0;  // penalty scale
-    if (id == 10) param = 1e6;                           // conditioning
-    if (id == 17) param = 10.0;                          // conditioning (penalty 10)
+    if (id == 10) param = 1e6;                         // conditioning
+    if (id == 17) param = 10.0;                        // conditioning (penalty 10)
     if (id == 18) param = 1000.0;
     if (id == 19) param = 10.0;  // Griewank-Rosenbrock factor
     return {id, seed, param};
   }
   if (id <= 103 || (id >= 107 && id <= 109)) return {1, 1, 0.0};
   if (id <= 106 || (id >= 110 && id <= 112)) return {8, 8, 0.0};
-  if (id <= 115) return {7, 7, 0.0};       // no penalty inside: bbob-noisy adds its own
-  if (id <= 118) return {10, 10, 1e4};     // conditioning 1e4
+  if (id <= 115) return {7, 7, 0.0};    // no penalty inside: bbob-noisy adds its own
+  if (id <= 118) return {10, 10, 1e4};  // conditioning 1e4
   if (id <= 121) return {14, 14, 0.0};
-  if (id <= 124) return {17, 17, 10.0};    // conditioning 10, no penalty inside
-  if (id <= 127) return {19, 19, 1.0};     // factor 1 instead of 10
-  return {21, 21, 0.0};                    // 101 peaks, no penalty inside
+  if (id <= 124) return {17, 17, 10.0};  // conditioning 10, no penalty inside
+  if (id <= 127) return {19, 19, 1.0};   // factor 1 instead of 10
+  return {21, 21, 0.0};                  // 101 peaks, no penalty inside
 }
 
 const char* const kNames[25] = {"",
@@ -155,8 +155,8 @@ std::string check(int id, int instance, int dimension, bool noisy) {
   if (!noisy && (id < 1 || id > 24)) return fmt::format("function must be an integer in [1, 24], got {}", id);
   if (instance < 1) return fmt::format("instance must be an integer >= 1, got {}", instance);
   if (dimension < 2 || dimension > kMaxDimension)
-    return fmt::format("dimension must be an integer in [2, {}] (every bbob function needs D >= 2), got {}", kMaxDimension,
-                       dimension);
+    return fmt::format("dimension must be an integer in [2, {}] (every bbob function needs D >= 2), got {}",
+                       kMaxDimension, dimension);
   return {};
 }
 
@@ -191,7 +191,8 @@ Function::Function(int id, int instance, int dimension) : id_(id), instance_(ins
       break;
     case 3:
       asy(0.2);
-      for (int i = 0; i < n; ++i) c2_[i] = std::pow(10.0, 0.5 * static_cast<double>(i) / (static_cast<double>(n) - 1.0));
+      for (int i = 0; i < n; ++i)
+        c2_[i] = std::pow(10.0, 0.5 * static_cast<double>(i) / (static_cast<double>(n) - 1.0));
       break;
     case 4:
       for (int i = 0; i < n; i += 2) shift_[i] = std::abs(shift_[i]);
@@ -298,9 +299,8 @@ Function::Function(int id, int instance, int dimension) : id_(id), instance_(ins
       condition[0] = first_condition;
       heights_[0] = 10.0;
       for (int i = 1; i < peaks; ++i) {
-        condition[static_cast<std::size_t>(i)] =
-            std::pow(max_condition, static_cast<double>(perm[static_cast<std::size_t>(i - 1)]) /
-                                        static_cast<double>(peaks - 2));
+        condition[static_cast<std::size_t>(i)] = std::pow(
+            max_condition, static_cast<double>(perm[static_cast<std::size_t>(i - 1)]) / static_cast<double>(peaks - 2));
         heights_[i] = static_cast<double>(i - 1) / static_cast<double>(peaks - 2) * (9.1 - 1.1) + 1.1;
       }
       scales_.resize(n, peaks);
@@ -308,10 +308,9 @@ Function::Function(int id, int instance, int dimension) : id_(id), instance_(ins
         legacy::uniform(u.data(), static_cast<std::size_t>(n), seed + 1000L * i);
         const std::vector<int> axes = order_of(u.data(), n);
         for (int j = 0; j < n; ++j)
-          scales_(j, i) = std::pow(condition[static_cast<std::size_t>(i)],
-                                   static_cast<double>(axes[static_cast<std::size_t>(j)]) /
-                                           static_cast<double>(n - 1) -
-                                       0.5);
+          scales_(j, i) =
+              std::pow(condition[static_cast<std::size_t>(i)],
+                       static_cast<double>(axes[static_cast<std::size_t>(j)]) / static_cast<double>(n - 1) - 0.5);
       }
       legacy::uniform(u.data(), static_cast<std::size_t>(n * peaks), seed);
       peaks_.resize(n, peaks);

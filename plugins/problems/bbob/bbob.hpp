@@ -72,11 +72,11 @@ class Function {
 
   int id_, base_, instance_, n_;
   double f_opt_ = 0.0;
-  Eigen::VectorXd x_opt_;   // COCO's best_parameter
-  Eigen::VectorXd shift_;   // the x_opt the transformations subtract (differs from x_opt_ for f5, f8, f20 ...)
-  Eigen::MatrixXd r_, q_;   // rotations (R from seed + 1000000, Q from seed)
-  Eigen::MatrixXd m_;       // combined linear map where one is used
-  Eigen::VectorXd c1_, c2_; // per-coordinate coefficients (conditioning, exponents, signs)
+  Eigen::VectorXd x_opt_;    // COCO's best_parameter
+  Eigen::VectorXd shift_;    // the x_opt the transformations subtract (differs from x_opt_ for f5, f8, f20 ...)
+  Eigen::MatrixXd r_, q_;    // rotations (R from seed + 1000000, Q from seed)
+  Eigen::MatrixXd m_;        // combined linear map where one is used
+  Eigen::VectorXd c1_, c2_;  // per-coordinate coefficients (conditioning, exponents, signs)
   double p1_ = 0.0, p2_ = 0.0, p3_ = 0.0;  // function constants (conditioning, penalty scale, ...)
   // Gallagher
   Eigen::MatrixXd peaks_;   // local optima in rotated space, one per column

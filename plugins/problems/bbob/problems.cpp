@@ -34,8 +34,9 @@ ProblemInfo info_of(const Function& f) {
 
 void check_batch(const char* component, const Function& f, const CandidatesRef& x, const ValuesRef& out) {
   if (x.rows() != f.dimension() || out.size() != x.cols())
-    throw EvaluationError(fmt::format("{}: a batch must have {} rows and one value per column, got {} x {} and {} values",
-                                      component, f.dimension(), x.rows(), x.cols(), out.size()));
+    throw EvaluationError(
+        fmt::format("{}: a batch must have {} rows and one value per column, got {} x {} and {} values", component,
+                    f.dimension(), x.rows(), x.cols(), out.size()));
 }
 
 /// sum max(0, |x_i| - 5)^2 (bbob-noisy's f_pen).
@@ -52,14 +53,14 @@ double penalty(const double* x, int n) {
 
 Schema schema(bool noisy) {
   Schema s;
-  Param function = noisy ? Param::integer("function", 101, "bbob-noisy function id, 101-130; docs/bbob.md lists them")
-                               .at_least(101)
-                               .at_most(130)
-                         : Param::integer("function", 1, "bbob function id, 1-24; docs/bbob.md lists them")
-                               .at_least(1)
-                               .at_most(24);
+  Param function =
+      noisy ? Param::integer("function", 101, "bbob-noisy function id, 101-130; docs/bbob.md lists them")
+                  .at_least(101)
+                  .at_most(130)
+            : Param::integer("function", 1, "bbob function id, 1-24; docs/bbob.md lists them").at_least(1).at_most(24);
   s.add(function);
-  s.add(Param::integer("instance", 1, "COCO instance number (x_opt, f_opt and rotations from seed function + 10000 instance)")
+  s.add(Param::integer("instance", 1,
+                       "COCO instance number (x_opt, f_opt and rotations from seed function + 10000 instance)")
             .at_least(1));
   s.add(Param::integer("dimension", 10, "number of variables (COCO's standard: 2, 3, 5, 10, 20, 40)")
             .at_least(2)

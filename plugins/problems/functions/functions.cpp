@@ -27,7 +27,9 @@ const char* name_of(Kind kind) noexcept {
 
 Schema schema(Kind kind) {
   Schema s;
-  s.add(Param::integer("dimension", 30, "number of variables n").at_least(kind == Kind::rosenbrock ? 2 : 1).at_most(100000));
+  s.add(Param::integer("dimension", 30, "number of variables n")
+            .at_least(kind == Kind::rosenbrock ? 2 : 1)
+            .at_most(100000));
   s.add(Param::number("lower", -5.12, "lower bound of every variable"));
   s.add(Param::number("upper", 5.12, "upper bound of every variable (must exceed lower)"));
   return s;
@@ -40,12 +42,12 @@ TestFunction::TestFunction(Kind kind, const nlohmann::json& params)
 TestFunction::TestFunction(Kind kind, int dimension, double lower, double upper)
     : kind_(kind), dimension_(dimension), lower_(lower), upper_(upper) {
   if (!(lower < upper)) {
-    throw ParameterError(fmt::format("{}: upper must be greater than lower, got lower {} and upper {}", name_of(kind),
-                                     lower, upper));
+    throw ParameterError(
+        fmt::format("{}: upper must be greater than lower, got lower {} and upper {}", name_of(kind), lower, upper));
   }
   if (dimension < 1 || (kind == Kind::rosenbrock && dimension < 2)) {
-    throw ParameterError(fmt::format("{}: dimension must be >= {}, got {}", name_of(kind),
-                                     kind == Kind::rosenbrock ? 2 : 1, dimension));
+    throw ParameterError(
+        fmt::format("{}: dimension must be >= {}, got {}", name_of(kind), kind == Kind::rosenbrock ? 2 : 1, dimension));
   }
   inv_sqrt_index_ = Eigen::ArrayXd::LinSpaced(dimension, 1.0, static_cast<double>(dimension)).rsqrt();
 }
@@ -66,8 +68,8 @@ void TestFunction::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/)
 
 void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) {
   if (x.rows() != dimension_) {
-    throw EvaluationError(fmt::format("{}: candidates have {} rows, expected dimension {}", name_of(kind_), x.rows(),
-                                      dimension_));
+    throw EvaluationError(
+        fmt::format("{}: candidates have {} rows, expected dimension {}", name_of(kind_), x.rows(), dimension_));
   }
   if (kind_ == Kind::griewank) {
     const double inv = 1.0 / 4000.0;

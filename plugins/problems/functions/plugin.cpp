@@ -18,9 +18,8 @@ NOISEBENCH_PLUGIN(plugin) {
   };
   for (const auto& f : all) {
     const Kind kind = f.kind;
-    plugin.problem(noisebench::functions::name_of(kind), "1.0.0", f.description, noisebench::functions::schema(kind),
-                   [kind](const nlohmann::json& p) {
-                     return std::make_unique<noisebench::functions::TestFunction>(kind, p);
-                   });
+    plugin.problem(
+        noisebench::functions::name_of(kind), "1.0.0", f.description, noisebench::functions::schema(kind),
+        [kind](const nlohmann::json& p) { return std::make_unique<noisebench::functions::TestFunction>(kind, p); });
   }
 }

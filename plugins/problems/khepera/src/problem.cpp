@@ -54,11 +54,10 @@ Schema khepera_schema() {
   s.add(Param::any("scenario", 1,
                    "1: one robot alone; 2: learner and a moving obstacle robot; 3: R learners share the arena; "
                    "\"swarm\": scenario 3 that also publishes who came within comm_range of whom"));
-  s.add(Param::integer("robots", 2,
-                       "robots (candidates) per episode in scenarios 3 and swarm, R >= 2; ignored otherwise")
-            .at_least(1));
-  s.add(Param::number("comm_range", 0.2, "swarm: two robots are neighbours within this centre distance, m")
-            .above(0.0));
+  s.add(
+      Param::integer("robots", 2, "robots (candidates) per episode in scenarios 3 and swarm, R >= 2; ignored otherwise")
+          .at_least(1));
+  s.add(Param::number("comm_range", 0.2, "swarm: two robots are neighbours within this centre distance, m").above(0.0));
   s.add(Param::choice("comm_at", "episode", {"episode", "end"},
                       "swarm: contacts counted at every pose of the episode, or at its last pose only"));
   s.add(Param::number("comm_loss", 0.0, "swarm: probability that a contact between two robots is lost")

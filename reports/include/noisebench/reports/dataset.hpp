@@ -28,17 +28,17 @@ namespace noisebench::reports {
 /// One cell of cells.json, with the problem's optimisation sense.
 struct CellInfo {
   std::size_t index = 0;
-  std::string problem, noise, optimizer;        ///< labels
+  std::string problem, noise, optimizer;  ///< labels
   std::string problem_plugin, optimizer_plugin;
   nlohmann::json problem_params, optimizer_params;
   /// Swept values, each keyed "<role>.<parameter>" (e.g. "noise.sigma").
   std::map<std::string, nlohmann::json> swept;
   std::int64_t budget = 0;
-  int dimension = 0;                            ///< from the problem (or its params), 0 if unknown
+  int dimension = 0;  ///< from the problem (or its params), 0 if unknown
   Sense sense = Sense::minimize;
-  bool sense_known = false;                     ///< false: the problem could not be instantiated
-  std::optional<double> optimum;                ///< the problem's known optimal value (ProblemInfo::optimum)
-  bool has_true_value = true;                   ///< false: traces hold no noise-free value (robot task)
+  bool sense_known = false;       ///< false: the problem could not be instantiated
+  std::optional<double> optimum;  ///< the problem's known optimal value (ProblemInfo::optimum)
+  bool has_true_value = true;     ///< false: traces hold no noise-free value (robot task)
 };
 
 /// One row of a trace CSV.
@@ -50,28 +50,28 @@ struct TracePoint {
 
 /// A robot trajectory file: the arena outline and one path per robot.
 struct Trajectory {
-  std::filesystem::path file;                   ///< relative to the results directory
+  std::filesystem::path file;                    ///< relative to the results directory
   std::vector<std::pair<double, double>> arena;  ///< closed polygon (may be empty)
   std::vector<std::vector<std::pair<double, double>>> obstacles;
   std::vector<std::vector<std::pair<double, double>>> robots;
-  std::vector<std::string> roles;               ///< per robot ("candidate", "obstacle", ...; may be empty)
+  std::vector<std::string> roles;  ///< per robot ("candidate", "obstacle", ...; may be empty)
 };
 
 /// A Google Benchmark JSON output file found in the results directory.
 struct BenchmarkFile {
-  std::filesystem::path file;                   ///< relative to the results directory
+  std::filesystem::path file;  ///< relative to the results directory
   nlohmann::json doc;
 };
 
 /// Everything a report needs from one results directory.
 struct ResultsData {
   std::filesystem::path dir;
-  nlohmann::json matrix;                        ///< matrix.json (null if absent)
-  nlohmann::json manifest;                      ///< manifest.json (null if absent)
-  int runs_expected = 0;                        ///< runs per cell
-  std::vector<CellInfo> cells;                  ///< by cell index
-  std::vector<RunRecord> runs;                  ///< by (cell, run)
-  std::vector<std::string> notes;               ///< caveats found while loading
+  nlohmann::json matrix;           ///< matrix.json (null if absent)
+  nlohmann::json manifest;         ///< manifest.json (null if absent)
+  int runs_expected = 0;           ///< runs per cell
+  std::vector<CellInfo> cells;     ///< by cell index
+  std::vector<RunRecord> runs;     ///< by (cell, run)
+  std::vector<std::string> notes;  ///< caveats found while loading
   std::vector<BenchmarkFile> benchmarks;
   std::vector<Trajectory> trajectories;
 

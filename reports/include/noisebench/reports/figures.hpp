@@ -32,13 +32,13 @@ namespace noisebench::reports {
 
 /// One figure and its files (paths relative to the report directory).
 struct Figure {
-  std::string id;        ///< file stem, unique in the report
-  std::string kind;      ///< convergence | population | final | trajectory
+  std::string id;    ///< file stem, unique in the report
+  std::string kind;  ///< convergence | population | final | trajectory
   std::string title;
   std::string caption;
   std::filesystem::path svg, png, data, script;
-  bool rendered = false; ///< both images exist
-  std::string error;     ///< gnuplot's message when not rendered
+  bool rendered = false;  ///< both images exist
+  std::string error;      ///< gnuplot's message when not rendered
 };
 
 /// How figures are drawn.

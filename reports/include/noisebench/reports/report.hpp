@@ -46,19 +46,20 @@ struct ReportOptions {
   bool skip_bad = false;              ///< read a store with bad lines without them (load_results)
   FigureOptions figures;
   AnytimeOverrides anytime;
-  bool anytime_views = true;          ///< false: no ERT, ECDF or fixed-budget views
-  unsigned threads = 0;               ///< threads reading traces (0: the machine's cores, at most 8)
+  bool anytime_views = true;  ///< false: no ERT, ECDF or fixed-budget views
+  unsigned threads = 0;       ///< threads reading traces (0: the machine's cores, at most 8)
 };
 
 /// The anytime options of a store: defaults, then the matrix's "report"
 /// object (`matrix`, may be null), then `o`. Throws ConfigError.
-AnytimeOptions resolve_anytime_options(const nlohmann::json& matrix, const std::string& file, const AnytimeOverrides& o);
+AnytimeOptions resolve_anytime_options(const nlohmann::json& matrix, const std::string& file,
+                                       const AnytimeOverrides& o);
 
 /// What was written.
 struct ReportSummary {
-  std::filesystem::path dir;       ///< the report directory
+  std::filesystem::path dir;  ///< the report directory
   std::size_t tables = 0;
-  std::size_t figures = 0;         ///< figures rendered
+  std::size_t figures = 0;  ///< figures rendered
   std::size_t failed_runs = 0;
   std::vector<std::string> notes;  ///< caveats, also printed in the report
 };

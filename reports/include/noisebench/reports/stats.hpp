@@ -31,8 +31,8 @@ std::string to_string(MannWhitneyMethod m);
 
 /// Result of a two-sided Mann-Whitney U test.
 struct MannWhitneyResult {
-  double u = 0;   ///< U statistic of the first sample (number of pairs with x > y, ties 1/2)
-  double p = 1;   ///< two-sided p-value, in [0, 1]
+  double u = 0;  ///< U statistic of the first sample (number of pairs with x > y, ties 1/2)
+  double p = 1;  ///< two-sided p-value, in [0, 1]
   MannWhitneyMethod method = MannWhitneyMethod::exact;
   bool ties = false;  ///< the pooled sample has ties
 };

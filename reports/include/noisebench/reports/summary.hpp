@@ -16,11 +16,11 @@ namespace noisebench::reports {
 struct CellSummary {
   std::size_t cell = 0;
   std::string problem, noise, optimizer;
-  int expected = 0;   ///< runs the matrix asks for
-  int ok = 0;         ///< successful runs
-  int failed = 0;     ///< failed or crashed runs
+  int expected = 0;                                        ///< runs the matrix asks for
+  int ok = 0;                                              ///< successful runs
+  int failed = 0;                                          ///< failed or crashed runs
   double mean = 0, std = 0, median = 0, min = 0, max = 0;  ///< NaN when ok == 0
-  std::vector<double> values;  ///< assessed values of the successful runs, by run index
+  std::vector<double> values;                              ///< assessed values of the successful runs, by run index
 };
 
 /// Sample mean and standard deviation (n - 1 denominator; 0 for one value).

@@ -31,17 +31,17 @@ RowAxis parse_row_axis(const std::string& s);
 
 /// One (row, column) entry of a table.
 struct TableCell {
-  bool present = false;       ///< the matrix has this combination
-  std::size_t cell = 0;       ///< cell index, when present
-  int n = 0;                  ///< successful runs with a finite value
-  int expected = 0;           ///< runs the matrix asks for
-  int failed = 0;             ///< failed or crashed runs
-  double mean = 0, std = 0;   ///< NaN when n == 0
+  bool present = false;      ///< the matrix has this combination
+  std::size_t cell = 0;      ///< cell index, when present
+  int n = 0;                 ///< successful runs with a finite value
+  int expected = 0;          ///< runs the matrix asks for
+  int failed = 0;            ///< failed or crashed runs
+  double mean = 0, std = 0;  ///< NaN when n == 0
   std::vector<double> values;
-  bool best = false;          ///< best mean of its row
-  bool significant = false;   ///< differs from the row's best (Holm-adjusted p < alpha)
-  double p = 1, p_holm = 1;   ///< raw and adjusted p against the best (1 for the best itself)
-  bool tested = false;        ///< a test against the best was made
+  bool best = false;         ///< best mean of its row
+  bool significant = false;  ///< differs from the row's best (Holm-adjusted p < alpha)
+  double p = 1, p_holm = 1;  ///< raw and adjusted p against the best (1 for the best itself)
+  bool tested = false;       ///< a test against the best was made
 };
 
 /// One row: a noise level (or a problem).
@@ -54,14 +54,14 @@ struct TableRow {
 
 /// One comparison table.
 struct ComparisonTable {
-  std::string title;            ///< "sphere" (or the noise label when rows are problems)
-  std::string id;               ///< file-name-safe title
-  std::string row_axis;         ///< "noise" or "problem"
+  std::string title;     ///< "sphere" (or the noise label when rows are problems)
+  std::string id;        ///< file-name-safe title
+  std::string row_axis;  ///< "noise" or "problem"
   std::vector<std::string> columns;
   std::vector<TableRow> rows;
   double alpha = 0.05;
   std::set<MannWhitneyMethod> methods;  ///< how the p-values of this table were computed
-  bool incomplete = false;      ///< some cell misses runs
+  bool incomplete = false;              ///< some cell misses runs
 };
 
 /// Average rank of each algorithm across the rows of all tables.

@@ -14,13 +14,13 @@ namespace noisebench::reports {
 
 /// One benchmark of one file.
 struct TimingRow {
-  std::string file;      ///< relative to the results directory
+  std::string file;  ///< relative to the results directory
   std::string name;
   double real_time = 0, cpu_time = 0;
   std::string time_unit;
   std::int64_t iterations = 0;
   std::map<std::string, double> counters;  ///< every other numeric field (items_per_second, user counters)
-  std::string error;     ///< error_message when the benchmark reported one
+  std::string error;                       ///< error_message when the benchmark reported one
 };
 
 /// Rows of every benchmark file of `data`, in file then benchmark order.

@@ -114,10 +114,10 @@ struct Outcome {
 struct RunSetup {
   std::string optimizer = "cmaes_native";
   nlohmann::json optimizer_params = nullptr;
-  std::unique_ptr<noisebench::Problem> problem;      ///< default: sphere-10
-  std::string problem_component;                     ///< instead of `problem`: a bundled component
+  std::unique_ptr<noisebench::Problem> problem;  ///< default: sphere-10
+  std::string problem_component;                 ///< instead of `problem`: a bundled component
   nlohmann::json problem_params = nullptr;
-  double multiplicative_sigma = 0.0;                 ///< > 0: the multiplicative noise plugin
+  double multiplicative_sigma = 0.0;  ///< > 0: the multiplicative noise plugin
   std::int64_t budget = 20000;
   std::uint64_t seed = 1;
 };
@@ -125,10 +125,10 @@ struct RunSetup {
 inline Outcome run(RunSetup setup) {
   using namespace noisebench;
   const auto& reg = registry();
-  std::unique_ptr<Problem> problem = !setup.problem_component.empty()
-                                         ? reg.make_problem(setup.problem_component, setup.problem_params)
-                                         : (setup.problem ? std::move(setup.problem)
-                                                          : std::make_unique<Function>(Kind::sphere, 10));
+  std::unique_ptr<Problem> problem =
+      !setup.problem_component.empty()
+          ? reg.make_problem(setup.problem_component, setup.problem_params)
+          : (setup.problem ? std::move(setup.problem) : std::make_unique<Function>(Kind::sphere, 10));
   const ProblemInfo info = problem->info();
   NoiseStack noise;
   if (setup.multiplicative_sigma > 0) {

@@ -14,8 +14,8 @@
 
 namespace {
 
-using nlohmann::json;
 using cmaes_test::registry;
+using nlohmann::json;
 
 std::string rejection(const std::string& component, const json& params) {
   try {
@@ -58,7 +58,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadParam{{{"initial_mean", "center"}},
                  "initial_mean must be one of uniform, centre, got \"center\"; did you mean 'centre'?"},
         BadParam{{{"boundary", "clamp"}}, "boundary must be one of project, resample, got \"clamp\""},
-        BadParam{{{"recommend", "median"}}, "recommend must be one of mean, best, got \"median\"; did you mean 'mean'?"},
+        BadParam{{{"recommend", "median"}},
+                 "recommend must be one of mean, best, got \"median\"; did you mean 'mean'?"},
         BadParam{{{"tol_x", -1e-12}}, "tol_x must be a number >= 0, got -1e-12"},
         BadParam{{{"uncertainty_handling", "yes"}}, "uncertainty_handling must be true or false, got \"yes\""},
         BadParam{{{"reevaluation_rate", -0.1}}, "reevaluation_rate must be a number in [0, 1], got -0.1"},
@@ -110,9 +111,9 @@ TEST(CmaesParams, TutorialConstantsForDimensionTen) {
   EXPECT_EQ(k.lambda, 10);
   EXPECT_EQ(k.mu, 5);
   EXPECT_NEAR(k.weights.sum(), 1.0, 1e-15);
-  EXPECT_NEAR(k.weights[0], (std::log(5.5) - std::log(1.0)) /
-                                (5 * std::log(5.5) - std::log(1.0) - std::log(2.0) - std::log(3.0) - std::log(4.0) -
-                                 std::log(5.0)),
+  EXPECT_NEAR(k.weights[0],
+              (std::log(5.5) - std::log(1.0)) /
+                  (5 * std::log(5.5) - std::log(1.0) - std::log(2.0) - std::log(3.0) - std::log(4.0) - std::log(5.0)),
               1e-15);
   EXPECT_NEAR(k.mu_eff, 3.1673, 1e-4);
   EXPECT_NEAR(k.c_sigma, (k.mu_eff + 2) / (10 + k.mu_eff + 5), 1e-15);

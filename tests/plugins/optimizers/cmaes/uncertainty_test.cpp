@@ -14,10 +14,10 @@ using noisebench::cmaes::uncertainty_measure;
 
 TEST(CmaesUncertainty, PercentileOfSortedValues) {
   const std::vector<double> v{1, 2, 3, 4};
-  EXPECT_DOUBLE_EQ(percentile_sorted(v, 50), 2.5);   // position 4 * 0.5 - 0.5 = 1.5
-  EXPECT_DOUBLE_EQ(percentile_sorted(v, 10), 1.0);   // below the first order statistic
+  EXPECT_DOUBLE_EQ(percentile_sorted(v, 50), 2.5);  // position 4 * 0.5 - 0.5 = 1.5
+  EXPECT_DOUBLE_EQ(percentile_sorted(v, 10), 1.0);  // below the first order statistic
   EXPECT_DOUBLE_EQ(percentile_sorted(v, 100), 4.0);
-  EXPECT_DOUBLE_EQ(percentile_sorted(v, 30), 1.7);   // position 0.7: 0.3 * 1 + 0.7 * 2
+  EXPECT_DOUBLE_EQ(percentile_sorted(v, 30), 1.7);  // position 0.7: 0.3 * 1 + 0.7 * 2
 }
 
 TEST(CmaesUncertainty, RankChangeLimit) {

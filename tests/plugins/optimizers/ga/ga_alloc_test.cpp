@@ -61,8 +61,8 @@ TEST(GaAllocation, GenerationsAllocateNothing) {
     for (const char* aggregate : {"worst", "median"}) {
       for (const char* crossover : {"one_point", "uniform", "arithmetic"}) {
         for (const char* selection : {"roulette", "tournament"}) {
-          const json params = {{"aggregate", aggregate}, {"crossover", crossover}, {"selection", selection},
-                               {"population_size", 21}};
+          const json params = {
+              {"aggregate", aggregate}, {"crossover", crossover}, {"selection", selection}, {"population_size", 21}};
           SCOPED_TRACE(std::string(component) + " " + params.dump());
           auto opt = reg.make_optimizer(component, params);
           auto problem = reg.make_problem("sphere", {{"dimension", 30}});

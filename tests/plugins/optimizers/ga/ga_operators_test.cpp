@@ -47,8 +47,8 @@ TEST(GaRoulette, MinimisationWeightsOrderNegativeValuesCorrectly) {
   EXPECT_GT(w[1], w[4]);
   EXPECT_GT(w[4], w[0]);
   EXPECT_GT(w[0], w[2]);
-  EXPECT_DOUBLE_EQ(w[2], 0.01);        // the worst keeps epsilon
-  EXPECT_DOUBLE_EQ(w[3], 1.01);        // the best: spread / spread + epsilon
+  EXPECT_DOUBLE_EQ(w[2], 0.01);  // the worst keeps epsilon
+  EXPECT_DOUBLE_EQ(w[3], 1.01);  // the best: spread / spread + epsilon
   EXPECT_DOUBLE_EQ(w[1], 9.5 / 17.5 + 0.01);
   for (Eigen::Index i = 0; i < w.size(); ++i) EXPECT_GT(w[i], 0.0);
 }
@@ -113,7 +113,8 @@ TEST(GaTournament, BinaryTournamentFrequenciesMatchRanks) {
   Rng rng(7);
   const long draws = 100000;
   std::vector<long> counts(5, 0);
-  for (long k = 0; k < draws; ++k) ++counts[static_cast<std::size_t>(noisebench::ga::tournament(v, Sense::minimize, 2, rng))];
+  for (long k = 0; k < draws; ++k)
+    ++counts[static_cast<std::size_t>(noisebench::ga::tournament(v, Sense::minimize, 2, rng))];
   EXPECT_LT(chi_square(counts, p, draws), chi_square_critical_999(4));
 }
 

@@ -102,7 +102,8 @@ TEST(GaSurvival, ParentsAreExactlyTheBestPOfParentsAndChildren) {
     }
     EXPECT_EQ(o.batches.back().size(), 3);
     ASSERT_EQ(o.result.population_believed.size(), p);
-    for (Eigen::Index j = 0; j < p; ++j) EXPECT_EQ(o.result.population_believed[j], parents[static_cast<std::size_t>(j)]);
+    for (Eigen::Index j = 0; j < p; ++j)
+      EXPECT_EQ(o.result.population_believed[j], parents[static_cast<std::size_t>(j)]);
   }
 }
 

@@ -34,8 +34,8 @@ Fingerprint fingerprint(noisebench::Optimizer& opt, std::uint64_t run, std::int6
 }
 
 const char* const kStochastic[] = {"GN_CRS2_LM", "GN_ISRES", "GN_ESCH", "GN_MLSL", "LN_PRAXIS", "GN_DIRECT_L_RAND"};
-const char* const kDeterministic[] = {"LN_SBPLX", "LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA", "GN_DIRECT_L",
-                                      "GN_MLSL_LDS"};
+const char* const kDeterministic[] = {"LN_SBPLX",  "LN_NELDERMEAD", "LN_BOBYQA",
+                                      "LN_COBYLA", "GN_DIRECT_L",   "GN_MLSL_LDS"};
 
 TEST(NloptDeterminism, FixedSeedBitIdentical) {
   for (const char* a : kStochastic) {

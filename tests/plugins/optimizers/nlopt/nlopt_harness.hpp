@@ -198,7 +198,8 @@ inline Outcome run(noisebench::Optimizer& opt, noisebench::Problem& problem, std
 /// Noise-free value of a point of the (bounded, minimised) test sphere.
 inline double sphere_value(const Eigen::VectorXd& x) {
   double s = 0;
-  for (Eigen::Index i = 0; i < x.size(); ++i) s += (x[i] - shift(static_cast<int>(i))) * (x[i] - shift(static_cast<int>(i)));
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    s += (x[i] - shift(static_cast<int>(i))) * (x[i] - shift(static_cast<int>(i)));
   return s;
 }
 

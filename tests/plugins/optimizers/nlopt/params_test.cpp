@@ -55,8 +55,7 @@ TEST(NloptParams, BadLocalAlgorithms) {
   EXPECT_THAT(make_error({{"algorithm", "GN_MLSL"}, {"local_algorithm", "GN_CRS2_LM"}}),
               HasSubstr("nlopt: local_algorithm must be a local algorithm that needs no local optimizer itself (one "
                         "of LN_PRAXIS,"));
-  EXPECT_THAT(make_error({{"algorithm", "GN_MLSL"}, {"local_algorithm", "LN_AUGLAG"}}),
-              HasSubstr("got \"LN_AUGLAG\""));
+  EXPECT_THAT(make_error({{"algorithm", "GN_MLSL"}, {"local_algorithm", "LN_AUGLAG"}}), HasSubstr("got \"LN_AUGLAG\""));
   EXPECT_THAT(make_error({{"algorithm", "GN_MLSL"}, {"local_algorithm", "LD_LBFGS"}}),
               HasSubstr("nlopt: local_algorithm must be derivative-free (GN_* or LN_*), got \"LD_LBFGS\""));
   EXPECT_THAT(make_error({{"algorithm", "GN_MLSL"}, {"local_algorithm", "LN_COBYL"}}),
@@ -77,7 +76,8 @@ TEST(NloptParams, NloptParamsMustMapNamesToNumbers) {
 TEST(NloptParams, SchemaRangesAndChoices) {
   EXPECT_THAT(make_error({{"start", "centre"}}),
               HasSubstr("nlopt: start must be one of center, random, got \"centre\"; did you mean 'center'?"));
-  EXPECT_THAT(make_error({{"population", -1}}), HasSubstr("nlopt: population must be an integer in [0, 1000000], got -1"));
+  EXPECT_THAT(make_error({{"population", -1}}),
+              HasSubstr("nlopt: population must be an integer in [0, 1000000], got -1"));
   EXPECT_THAT(make_error({{"xtol_rel", -1e-3}}), HasSubstr("nlopt: xtol_rel must be a number >= 0, got -0.001"));
   EXPECT_THAT(make_error({{"report_every", 0}}), HasSubstr("nlopt: report_every must be an integer >= 1, got 0"));
   EXPECT_THAT(make_error({{"algoritm", "LN_SBPLX"}}), HasSubstr("did you mean 'algorithm'?"));
@@ -124,8 +124,8 @@ TEST(NloptParams, TableMatchesTheLinkedNlopt) {
 }
 
 TEST(NloptParams, DescribeListsEveryAlgorithm) {
-  const std::string cmd = std::string(NOISEBENCH_TEST_BINARY) + " --plugin-dir " + NOISEBENCH_TEST_PLUGIN_DIR +
-                          " describe nlopt 2>&1";
+  const std::string cmd =
+      std::string(NOISEBENCH_TEST_BINARY) + " --plugin-dir " + NOISEBENCH_TEST_PLUGIN_DIR + " describe nlopt 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string out;

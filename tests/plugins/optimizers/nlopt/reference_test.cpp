@@ -103,16 +103,13 @@ TEST_P(SameAsDirectCall, BitIdentical) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Nlopt, SameAsDirectCall,
-                         ::testing::Values(Case{"LN_SBPLX", nlopt::LN_SBPLX, false},
-                                           Case{"LN_NELDERMEAD", nlopt::LN_NELDERMEAD, false},
-                                           Case{"LN_BOBYQA", nlopt::LN_BOBYQA, false},
-                                           Case{"GN_CRS2_LM", nlopt::GN_CRS2_LM, false},
-                                           Case{"GN_ISRES", nlopt::GN_ISRES, false},
-                                           Case{"GN_ESCH", nlopt::GN_ESCH, false},
-                                           Case{"LN_PRAXIS", nlopt::LN_PRAXIS, false},
-                                           Case{"GN_MLSL", nlopt::GN_MLSL, true},
-                                           Case{"GN_DIRECT_L", nlopt::GN_DIRECT_L, false}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Nlopt, SameAsDirectCall,
+    ::testing::Values(Case{"LN_SBPLX", nlopt::LN_SBPLX, false}, Case{"LN_NELDERMEAD", nlopt::LN_NELDERMEAD, false},
+                      Case{"LN_BOBYQA", nlopt::LN_BOBYQA, false}, Case{"GN_CRS2_LM", nlopt::GN_CRS2_LM, false},
+                      Case{"GN_ISRES", nlopt::GN_ISRES, false}, Case{"GN_ESCH", nlopt::GN_ESCH, false},
+                      Case{"LN_PRAXIS", nlopt::LN_PRAXIS, false}, Case{"GN_MLSL", nlopt::GN_MLSL, true},
+                      Case{"GN_DIRECT_L", nlopt::GN_DIRECT_L, false}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -9,9 +9,9 @@ namespace {
 
 using nlohmann::json;
 
-const std::vector<std::string> kAll = {"bee_colony", "cmaes", "compass_search", "de", "de1220",
-                                       "gaco", "gwo", "ihs", "pso", "pso_gen", "sade", "sea", "sga",
-                                       "simulated_annealing", "xnes"};
+const std::vector<std::string> kAll = {
+    "bee_colony", "cmaes", "compass_search",      "de",  "de1220", "gaco", "gwo", "ihs", "pso", "pso_gen", "sade",
+    "sea",        "sga",   "simulated_annealing", "xnes"};
 
 json params(const std::string& a) {
   json p = {{"algorithm", a}};
@@ -63,7 +63,7 @@ TEST(PagmoBudget, RecommendationIsTheBestObservedPoint) {
 TEST(PagmoBudget, PopulationsAreEvaluatedAsBatches) {
   const Outcome de = run({{"algorithm", "de"}}, 100, 0, 4);
   ASSERT_FALSE(de.batches.empty());
-  EXPECT_EQ(de.batches.front(), 20);  // the initial population
+  EXPECT_EQ(de.batches.front(), 20);       // the initial population
   EXPECT_EQ(de.batches.size(), 1u + 80u);  // de itself evaluates one trial at a time
   const Outcome gen = run({{"algorithm", "pso_gen"}}, 20 * 5 + 7, 0, 4);
   EXPECT_EQ(gen.batches, (std::vector<Eigen::Index>{20, 20, 20, 20, 20, 7}));

@@ -216,7 +216,8 @@ inline bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 inline bool same_bits(const Eigen::VectorXd& a, const pagmo::vector_double& b) {
-  return a.size() == static_cast<Eigen::Index>(b.size()) && std::memcmp(a.data(), b.data(), sizeof(double) * b.size()) == 0;
+  return a.size() == static_cast<Eigen::Index>(b.size()) &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * b.size()) == 0;
 }
 
 }  // namespace pgtest

@@ -7,8 +7,8 @@
 namespace pgtest {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 std::string option_error(const std::string& algorithm, const json& options) {
   return make_error({{"algorithm", algorithm}, {"options", options}});
@@ -72,9 +72,11 @@ TEST(PagmoParams, EveryOptionIsCheckedAgainstItsRange) {
       {"de", {{"CR", -0.1}}, "pagmo: options.CR must be a number in [0, 1], got -0.1"},
       {"de", {{"variant", 11}}, "pagmo: options.variant must be an integer in [1, 10], got 11"},
       {"de", {{"variant", 2.5}}, "pagmo: options.variant must be an integer in [1, 10], got 2.5"},
-      {"de1220", {{"allowed_variants", json::array()}},
+      {"de1220",
+       {{"allowed_variants", json::array()}},
        "pagmo: options.allowed_variants must be a non-empty list of integers, each in [1, 18], got []"},
-      {"de1220", {{"allowed_variants", {2, 19}}},
+      {"de1220",
+       {{"allowed_variants", {2, 19}}},
        "pagmo: options.allowed_variants must be a non-empty list of integers, each in [1, 18], got [2,19]"},
       {"de1220", {{"variant_adptv", 3}}, "pagmo: options.variant_adptv must be an integer in [1, 2], got 3"},
       {"gaco", {{"ker", 0}}, "pagmo: options.ker must be an integer >= 1, got 0"},
@@ -101,16 +103,20 @@ TEST(PagmoParams, EveryOptionIsCheckedAgainstItsRange) {
       {"sga", {{"eta_c", 0.5}}, "pagmo: options.eta_c must be a number in [1, 100], got 0.5"},
       {"sga", {{"m", 1.5}}, "pagmo: options.m must be a number in [0, 1], got 1.5"},
       {"sga", {{"param_m", 0.5}}, "pagmo: options.param_m must be in [1, 100] for polynomial mutation, got 0.5"},
-      {"sga", {{"mutation", "uniform"}, {"param_m", 2}},
+      {"sga",
+       {{"mutation", "uniform"}, {"param_m", 2}},
        "pagmo: options.param_m must be in [0, 1] for uniform mutation, got 2"},
       {"sga", {{"param_s", 0}}, "pagmo: options.param_s must be an integer >= 1, got 0"},
-      {"sga", {{"crossover", "sbxx"}},
+      {"sga",
+       {{"crossover", "sbxx"}},
        "pagmo: options.crossover must be one of exponential, binomial, sbx, single, got \"sbxx\"; did you mean "
        "'sbx'?"},
-      {"sga", {{"mutation", "gausian"}},
+      {"sga",
+       {{"mutation", "gausian"}},
        "pagmo: options.mutation must be one of gaussian, uniform, polynomial, got \"gausian\"; did you mean "
        "'gaussian'?"},
-      {"sga", {{"selection", "roulette"}},
+      {"sga",
+       {{"selection", "roulette"}},
        "pagmo: options.selection must be one of truncated, tournament, got \"roulette\""},
       {"simulated_annealing", {{"Ts", 0}}, "pagmo: options.Ts must be a number > 0, got 0"},
       {"simulated_annealing", {{"Tf", 20}}, "pagmo: options.Tf must be <= Ts (10), got 20"},
@@ -151,8 +157,8 @@ TEST(PagmoParams, PopulationSizeIsCheckedPerAlgorithm) {
 // pagmo2's reason, and nothing is evaluated.
 TEST(PagmoParams, RefusingAlgorithmsSayWhyBeforeAnyEvaluation) {
   Sphere stochastic(4, Sphere::Kind::stochastic);
-  for (const char* a : {"de", "sade", "de1220", "pso", "bee_colony", "gwo", "compass_search", "simulated_annealing",
-                        "gaco", "ihs"}) {
+  for (const char* a :
+       {"de", "sade", "de1220", "pso", "bee_colony", "gwo", "compass_search", "simulated_annealing", "gaco", "ihs"}) {
     auto opt = make({{"algorithm", a}});
     std::string m;
     try {
@@ -160,8 +166,9 @@ TEST(PagmoParams, RefusingAlgorithmsSayWhyBeforeAnyEvaluation) {
     } catch (const noisebench::ConfigError& e) {
       m = e.what();
     }
-    EXPECT_THAT(m, HasSubstr(std::string("pagmo: pagmo2's ") + a + " refuses the problem: The problem appears to be "
-                                                                    "stochastic"))
+    EXPECT_THAT(m, HasSubstr(std::string("pagmo: pagmo2's ") + a +
+                             " refuses the problem: The problem appears to be "
+                             "stochastic"))
         << m;
     EXPECT_THAT(m, HasSubstr("stochastic: \"no\" runs it as if it were not"));
     expect_one_line(m);

@@ -43,10 +43,19 @@ struct Case {
 
 std::vector<Case> cases() {
   return {
-      {"de", json::object(), kPop, 30, kPop, [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::de(g, 0.8, 0.9, 2, 1e-6, 1e-6, s)}; }},
-      {"de", {{"variant", 7}, {"F", 0.5}}, kPop, 30, kPop,
+      {"de", json::object(), kPop, 30, kPop,
+       [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::de(g, 0.8, 0.9, 2, 1e-6, 1e-6, s)}; }},
+      {"de",
+       {{"variant", 7}, {"F", 0.5}},
+       kPop,
+       30,
+       kPop,
        [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::de(g, 0.5, 0.9, 7, 1e-6, 1e-6, s)}; }},
-      {"cmaes", {{"sigma0", 0.3}}, kPop, 25, kPop,
+      {"cmaes",
+       {{"sigma0", 0.3}},
+       kPop,
+       25,
+       kPop,
        [](unsigned g, unsigned s) {
          return pagmo::algorithm{pagmo::cmaes(g, -1, -1, -1, -1, 0.3, 1e-6, 1e-6, false, true, s)};
        }},
@@ -60,7 +69,11 @@ std::vector<Case> cases() {
        [](unsigned g, unsigned s) {
          return pagmo::algorithm{pagmo::de1220(g, {2u, 3u, 7u, 10u, 13u, 14u, 15u, 16u}, 1, 1e-6, 1e-6, false, s)};
        }},
-      {"pso", {{"variant", 5}, {"neighb_type", 2}}, kPop, 30, kPop,
+      {"pso",
+       {{"variant", 5}, {"neighb_type", 2}},
+       kPop,
+       30,
+       kPop,
        [](unsigned g, unsigned s) {
          return pagmo::algorithm{pagmo::pso(g, 0.7298, 2.05, 2.05, 0.5, 5, 2, 4, false, s)};
        }},
@@ -70,7 +83,8 @@ std::vector<Case> cases() {
        }},
       {"bee_colony", json::object(), kPop, 15, 2 * kPop,
        [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::bee_colony(g, 20, s)}; }},
-      {"gwo", json::object(), kPop, 30, kPop, [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::gwo(g, s)}; }},
+      {"gwo", json::object(), kPop, 30, kPop,
+       [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::gwo(g, s)}; }},
       {"sea", json::object(), kPop, 300, 1, [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::sea(g, s)}; }},
       {"sga", json::object(), kPop, 30, kPop,
        [](unsigned g, unsigned s) {
@@ -78,13 +92,21 @@ std::vector<Case> cases() {
        }},
       {"ihs", json::object(), kPop, 300, 1,
        [](unsigned g, unsigned s) { return pagmo::algorithm{pagmo::ihs(g, 0.85, 0.35, 0.99, 1e-5, 1, s)}; }},
-      {"gaco", {{"ker", 10}}, kPop, 30, kPop,
+      {"gaco",
+       {{"ker", 10}},
+       kPop,
+       30,
+       kPop,
        [](unsigned g, unsigned s) {
          return pagmo::algorithm{pagmo::gaco(g, 10, 1.0, 0., 0.01, 1, 7, 100000, 100000, 0., false, s)};
        }},
       {"compass_search", json::object(), kPop, 200, 1,
        [](unsigned fevals, unsigned) { return pagmo::algorithm{pagmo::compass_search(fevals, 0.1, 0.01, 0.5)}; }},
-      {"simulated_annealing", {{"n_T_adj", 5}, {"bin_size", 8}}, kPop, 1, 5 * 8 * kDim,
+      {"simulated_annealing",
+       {{"n_T_adj", 5}, {"bin_size", 8}},
+       kPop,
+       1,
+       5 * 8 * kDim,
        [](unsigned, unsigned s) { return pagmo::algorithm{pagmo::simulated_annealing(10., .1, 5, 1, 8, 1., s)}; }},
   };
 }
@@ -101,8 +123,9 @@ TEST(PagmoReference, SameChampionAsPagmoCalledDirectly) {
       pop = c.direct(c.generations, seeds.algorithm_seed()).evolve(pop);
       const std::int64_t evaluations = static_cast<std::int64_t>(pop.get_problem().get_fevals());
       if (std::string(c.algorithm) != "compass_search") {
-        ASSERT_EQ(evaluations - static_cast<std::int64_t>(before),
-                  std::string(c.algorithm) == "simulated_annealing" ? c.per_generation : c.per_generation * c.generations);
+        ASSERT_EQ(evaluations - static_cast<std::int64_t>(before), std::string(c.algorithm) == "simulated_annealing"
+                                                                       ? c.per_generation
+                                                                       : c.per_generation * c.generations);
       }
       // The plugin with that budget.
       const Outcome o = run({{"algorithm", c.algorithm},
@@ -130,7 +153,8 @@ TEST(PagmoReference, MaximisationIsNegatedForPagmo) {
   const Seeds seeds(0);
   pagmo::population pop(pagmo::problem{PagmoSphere{kDim}}, kPop, seeds.population_seed());
   pop = pagmo::algorithm{pagmo::de(10, 0.8, 0.9, 2, 1e-6, 1e-6, seeds.algorithm_seed())}.evolve(pop);
-  const Outcome o = run({{"algorithm", "de"}, {"tolerances", "pagmo"}}, kPop * 11, 0, kDim, 0.0, Sphere::Kind::maximise);
+  const Outcome o =
+      run({{"algorithm", "de"}, {"tolerances", "pagmo"}}, kPop * 11, 0, kDim, 0.0, Sphere::Kind::maximise);
   EXPECT_TRUE(same_bits(o.result.recommendation, pop.champion_x()));
   EXPECT_EQ(o.result.believed, -pop.champion_f()[0]);
 }

@@ -43,26 +43,26 @@ TEST(PagmoRun, UnboundedProblemsSearchInsideTheInitialisationBox) {
     EXPECT_LE(o.max_abs, 2.0 + 1e-12) << a;
   }
   // cmaes and xnes leave the box unless force_bounds is given.
-  const Outcome free = run(json{{"algorithm", "cmaes"}, {"options", {{"sigma0", 1.0}}}}, 600, 0, 3, 0.0,
-                           Sphere::Kind::unbounded);
+  const Outcome free =
+      run(json{{"algorithm", "cmaes"}, {"options", {{"sigma0", 1.0}}}}, 600, 0, 3, 0.0, Sphere::Kind::unbounded);
   EXPECT_GT(free.max_abs, 2.0);
 }
 
 TEST(PagmoRun, JobsTwoEqualsJobsOneThroughTheRunner) {
   test::TempDir dir;
-  const json matrix = {
-      {"name", "pagmo-jobs"},
-      {"seed", 11},
-      {"runs", 3},
-      {"budget", {{"evaluations", 450}}},
-      {"problems", {{{"plugin", "sphere"}, {"params", {{"dimension", 5}}}},
-                    {{"plugin", "rastrigin"}, {"params", {{"dimension", 5}}}}}},
-      {"noise", {{{"plugin", "gaussian"}, {"params", {{"sigma", 0.5}}}}}},
-      {"optimizers",
-       {{{"plugin", "cmaes"}},
-        {{"plugin", "de"}},
-        {{"plugin", "pagmo_pso"}},
-        {{"label", "CS"}, {"plugin", "pagmo"}, {"params", {{"algorithm", "compass_search"}}}}}}};
+  const json matrix = {{"name", "pagmo-jobs"},
+                       {"seed", 11},
+                       {"runs", 3},
+                       {"budget", {{"evaluations", 450}}},
+                       {"problems",
+                        {{{"plugin", "sphere"}, {"params", {{"dimension", 5}}}},
+                         {{"plugin", "rastrigin"}, {"params", {{"dimension", 5}}}}}},
+                       {"noise", {{{"plugin", "gaussian"}, {"params", {{"sigma", 0.5}}}}}},
+                       {"optimizers",
+                        {{{"plugin", "cmaes"}},
+                         {{"plugin", "de"}},
+                         {{"plugin", "pagmo_pso"}},
+                         {{"label", "CS"}, {"plugin", "pagmo"}, {"params", {{"algorithm", "compass_search"}}}}}}};
   test::write_file(dir / "m.json", matrix.dump(2));
   auto q = [](const std::filesystem::path& p) { return "'" + p.string() + "'"; };
   const auto one = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "j1") + " --jobs 1 -q");

@@ -31,9 +31,9 @@ TEST(Ocba, WeightsAreTheFormulaComputedByHand) {
   // Best b = 0 (mean 1.0). For i != b: N_i / N_j = (s_i / d_i)^2 / (s_j / d_j)^2,
   // i.e. N_i proportional to s_i^2 / d_i^2; N_b = s_b sqrt(sum N_i^2 / s_i^2).
   const std::vector<double> m{1.0, 1.5, 2.0, 3.0}, v{0.5, 0.8, 1.2, 2.0};
-  const double n1 = 0.8 / (0.5 * 0.5);  // 3.2
-  const double n2 = 1.2 / (1.0 * 1.0);  // 1.2
-  const double n3 = 2.0 / (2.0 * 2.0);  // 0.5
+  const double n1 = 0.8 / (0.5 * 0.5);                                                          // 3.2
+  const double n2 = 1.2 / (1.0 * 1.0);                                                          // 1.2
+  const double n3 = 2.0 / (2.0 * 2.0);                                                          // 0.5
   const double nb = std::sqrt(0.5) * std::sqrt(n1 * n1 / 0.8 + n2 * n2 / 1.2 + n3 * n3 / 2.0);  // sqrt(7.0625)
   std::vector<double> w(4);
   EXPECT_EQ(Ocba::weights(m, v, Sense::minimize, w), 0u);
@@ -43,7 +43,8 @@ TEST(Ocba, WeightsAreTheFormulaComputedByHand) {
   EXPECT_NEAR(w[0], nb, 1e-12);
   EXPECT_NEAR(w[0], 2.657536453183, 1e-9);
   // The paper's ratio form between two non-best candidates.
-  EXPECT_DOUBLE_EQ(w[1] / w[2], (std::sqrt(0.8) / 0.5) * (std::sqrt(0.8) / 0.5) / ((std::sqrt(1.2) / 1.0) * (std::sqrt(1.2) / 1.0)));
+  EXPECT_DOUBLE_EQ(w[1] / w[2],
+                   (std::sqrt(0.8) / 0.5) * (std::sqrt(0.8) / 0.5) / ((std::sqrt(1.2) / 1.0) * (std::sqrt(1.2) / 1.0)));
 }
 
 TEST(Ocba, AllocationIsTheFormulasShareOfTheTotalRoundedDown) {

@@ -55,7 +55,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadParam{{{"pw", -1}}, "pw must be a number in [0, 100], got -1"},
         BadParam{{{"nw", 101}}, "nw must be a number in [0, 100], got 101"},
         BadParam{{{"nw", true}}, "nw must be a number in [0, 100], got true"},
-        BadParam{{{"topology", "rng"}}, "topology must be one of ring, global, von_neumann, proximity, got \"rng\"; did you mean 'ring'?"},
+        BadParam{{{"topology", "rng"}},
+                 "topology must be one of ring, global, von_neumann, proximity, got \"rng\"; did you mean 'ring'?"},
         BadParam{{{"topology", 1}}, "topology must be one of ring, global, von_neumann, proximity, got 1"},
         BadParam{{{"neighbours", 0}}, "neighbours must be an integer in [1, 1000000], got 0"},
         BadParam{{{"v_init", 1.5}}, "v_init must be a number in [0, 1], got 1.5"},
@@ -100,10 +101,20 @@ TEST(PsoParams, PresetsDifferOnlyInTheirDefaults) {
   const auto& pso_min = registry().get("pso_min", noisebench::ComponentKind::optimizer).schema;
   const auto& pso_avg = registry().get("pso_avg", noisebench::ComponentKind::optimizer).schema;
   const json d = pso.resolve(nullptr, "pso", "", "");
-  EXPECT_EQ(d, (json{{"swarm_size", 20}, {"w", 0.6}, {"pw", 2.0}, {"nw", 2.0}, {"topology", "ring"},
-                     {"neighbours", 1}, {"v_init", 0.5}, {"boundary", "clamp_zero_velocity"},
-                     {"reevaluate", false}, {"aggregate", "mean"}, {"v_max", 0.0}, {"neighbourhood_self", true},
-                     {"update", "synchronous"}, {"neighbourhood_best", "personal_best"},
+  EXPECT_EQ(d, (json{{"swarm_size", 20},
+                     {"w", 0.6},
+                     {"pw", 2.0},
+                     {"nw", 2.0},
+                     {"topology", "ring"},
+                     {"neighbours", 1},
+                     {"v_init", 0.5},
+                     {"boundary", "clamp_zero_velocity"},
+                     {"reevaluate", false},
+                     {"aggregate", "mean"},
+                     {"v_max", 0.0},
+                     {"neighbourhood_self", true},
+                     {"update", "synchronous"},
+                     {"neighbourhood_best", "personal_best"},
                      {"coefficients", "per_dimension"}}));
   json min_expected = d;
   min_expected["reevaluate"] = true;
@@ -130,11 +141,20 @@ TEST(PsoParams, ReproductionPresetsChangeOnlyTheirTwoDefaults) {
 }
 
 TEST(PsoParams, EveryParameterOverridableInEveryPreset) {
-  const json all = {{"swarm_size", 7},       {"w", 0.7},          {"pw", 1.5},
-                    {"nw", 1.0},             {"topology", "von_neumann"}, {"neighbours", 3},
-                    {"v_init", 0.0},         {"boundary", "reflect"},     {"reevaluate", false},
-                    {"aggregate", {{"power", "-inf"}}},         {"v_max", 0.5},
-                    {"neighbourhood_self", false}, {"update", "asynchronous"}, {"neighbourhood_best", "position"},
+  const json all = {{"swarm_size", 7},
+                    {"w", 0.7},
+                    {"pw", 1.5},
+                    {"nw", 1.0},
+                    {"topology", "von_neumann"},
+                    {"neighbours", 3},
+                    {"v_init", 0.0},
+                    {"boundary", "reflect"},
+                    {"reevaluate", false},
+                    {"aggregate", {{"power", "-inf"}}},
+                    {"v_max", 0.5},
+                    {"neighbourhood_self", false},
+                    {"update", "asynchronous"},
+                    {"neighbourhood_best", "position"},
                     {"coefficients", "per_particle"}};
   for (const std::string component : {"pso", "pso_min", "pso_avg"}) {
     EXPECT_NO_THROW(registry().make_optimizer(component, all)) << component;

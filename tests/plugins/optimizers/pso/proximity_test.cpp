@@ -16,8 +16,8 @@
 
 namespace {
 
-using noisebench::NeighbourhoodGraph;
 using nlohmann::json;
+using noisebench::NeighbourhoodGraph;
 
 /// 6-D sphere whose batches come with a fixed graph over their columns.
 class GraphSphere final : public noisebench::Problem {

@@ -58,7 +58,8 @@ inline Outcome run(Setup setup) {
       setup.custom_problem ? std::move(setup.custom_problem) : reg.make_problem(setup.problem, setup.problem_params);
   const ProblemInfo info = problem->info();
   NoiseStack noise;
-  if (setup.gaussian_sigma > 0) noise.push(reg.make_noise("gaussian", {{"sigma", setup.gaussian_sigma}}), "gaussian", info);
+  if (setup.gaussian_sigma > 0)
+    noise.push(reg.make_noise("gaussian", {{"sigma", setup.gaussian_sigma}}), "gaussian", info);
   if (setup.custom_noise) noise.push(std::move(setup.custom_noise), "test noise", info);
   auto optimizer = reg.make_optimizer(setup.optimizer, setup.optimizer_params);
   optimizer->check(info);

@@ -82,7 +82,8 @@ TEST(PsoEr, OneSampleIsBitIdenticalToTheStandardPso) {
   }
   // The same holds for the re-evaluating presets: pso_er with k = 1 and
   // pso_min's / pso_avg's settings is pso_min / pso_avg.
-  expect_identical(run("pso_min", nullptr, 4000, 1.0), run("pso_er", {{"samples", 1}, {"reevaluate", true}, {"aggregate", "worst"}}, 4000, 1.0), "pso_min");
+  expect_identical(run("pso_min", nullptr, 4000, 1.0),
+                   run("pso_er", {{"samples", 1}, {"reevaluate", true}, {"aggregate", "worst"}}, 4000, 1.0), "pso_min");
   expect_identical(run("pso_avg", {{"topology", "global"}}, 4000, 1.0),
                    run("pso_er", {{"samples", 1}, {"reevaluate", true}, {"topology", "global"}}, 4000, 1.0), "pso_avg");
 }
@@ -295,8 +296,12 @@ TEST(PsoResamplingParams, SchemasAreThePsoSchemaPlusTheirOwn) {
   er["samples"] = 5;
   EXPECT_EQ(reg.get("pso_er", noisebench::ComponentKind::optimizer).schema.resolve(nullptr, "pso_er", "", ""), er);
   json ocba = base;
-  ocba.update({{"initial_samples", 2}, {"extra_samples", 60}, {"increment", 5}, {"ocba_scope", "swarm"},
-               {"variance_floor", 0.0}, {"ocba_at_start", true}});
+  ocba.update({{"initial_samples", 2},
+               {"extra_samples", 60},
+               {"increment", 5},
+               {"ocba_scope", "swarm"},
+               {"variance_floor", 0.0},
+               {"ocba_at_start", true}});
   EXPECT_EQ(reg.get("pso_ocba", noisebench::ComponentKind::optimizer).schema.resolve(nullptr, "pso_ocba", "", ""),
             ocba);
 }
@@ -317,7 +322,8 @@ TEST_P(ResamplingDeterminism, SameSeedGivesBitIdenticalResults) {
 INSTANTIATE_TEST_SUITE_P(
     Pso, ResamplingDeterminism,
     ::testing::Values(std::pair<std::string, json>{"pso_er", nullptr},
-                      std::pair<std::string, json>{"pso_er", {{"samples", 3}, {"reevaluate", true}, {"aggregate", "median"}}},
+                      std::pair<std::string, json>{"pso_er",
+                                                   {{"samples", 3}, {"reevaluate", true}, {"aggregate", "median"}}},
                       std::pair<std::string, json>{"pso_ocba", nullptr},
                       std::pair<std::string, json>{"pso_ocba", {{"ocba_scope", "neighbourhood"}, {"neighbours", 2}}},
                       std::pair<std::string, json>{"pso_ocba", {{"topology", "global"}, {"increment", 3}}}));

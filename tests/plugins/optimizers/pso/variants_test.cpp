@@ -285,9 +285,9 @@ TEST(PsoVariants, AsynchronousUsesANeighboursNewPersonalBestWithinTheIteration) 
   {
     const std::uint64_t rs = run_seed(seed, "pso-test", 0);
     Rng alg(stream_seed(rs, Purpose::algorithm));
-    (void)alg.uniform();                            // v0
-    const double v1 = alg.uniform(-5.12, 5.12);    // v_init 0.5 of the width 10.24
-    (void)alg.next_u64();                           // particle 0's r1, r2
+    (void)alg.uniform();                         // v0
+    const double v1 = alg.uniform(-5.12, 5.12);  // v_init 0.5 of the width 10.24
+    (void)alg.next_u64();                        // particle 0's r1, r2
     const std::uint64_t u = alg.next_u64();
     const double r1 = static_cast<double>(u >> 32) * 0x1.0p-32, r2 = static_cast<double>(u & 0xFFFFFFFFu) * 0x1.0p-32;
     const double x1 = async_run.points[1][0], x0_new = async_run.points[2][0];

@@ -85,8 +85,8 @@ TEST(BbobNoisyNoise, UniformMatchesTheMomentsOfItsLogRatio) {
 }
 
 TEST(BbobNoisyNoise, CauchyIsAShiftOf1000AlphaWithAFractionPOfCauchyOutliers) {
-  for (const auto& [id, alpha, prob] : {std::tuple{103, 0.01, 0.05}, {106, 0.01, 0.05}, {109, 1.0, 0.2},
-                                        {121, 1.0, 0.2}, {130, 1.0, 0.2}}) {
+  for (const auto& [id, alpha, prob] :
+       {std::tuple{103, 0.01, 0.05}, {106, 0.01, 0.05}, {109, 1.0, 0.2}, {121, 1.0, 0.2}, {130, 1.0, 0.2}}) {
     BbobNoisyProblem p(id, 3, 5);
     double f = 0.0;
     const auto obs = draws(p, kX, 13, &f);

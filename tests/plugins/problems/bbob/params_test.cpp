@@ -30,7 +30,9 @@ TEST(BbobParams, OutOfRangeValuesAreRefusedWithTheAllowedRange) {
       {"bbob_noisy", {{"function", 131}}, "bbob_noisy: function must be an integer in [101, 130], got 131"},
       {"bbob", {{"function", 3}, {"instance", 0}}, "bbob: instance must be an integer >= 1, got 0"},
       {"bbob", {{"function", 3}, {"dimension", 1}}, "bbob: dimension must be an integer in [2, 1000], got 1"},
-      {"bbob_noisy", {{"function", 122}, {"dimension", 1}}, "bbob_noisy: dimension must be an integer in [2, 1000], got 1"},
+      {"bbob_noisy",
+       {{"function", 122}, {"dimension", 1}},
+       "bbob_noisy: dimension must be an integer in [2, 1000], got 1"},
       {"bbob", {{"function", 21}, {"dimension", 1001}}, "bbob: dimension must be an integer in [2, 1000], got 1001"},
       {"bbob_noisy", {{"function", 101}, {"rule", "2010"}}, "bbob_noisy: rule must be one of coco, 2009"},
   };
@@ -57,8 +59,10 @@ TEST(BbobParams, TheConstructorsRefuseTheSameValues) {
   EXPECT_EQ(message([] { BbobProblem(24, 0, 10); }), "bbob: instance must be an integer >= 1, got 0");
   EXPECT_EQ(message([] { BbobProblem(24, 1, 1); }),
             "bbob: dimension must be an integer in [2, 1000] (every bbob function needs D >= 2), got 1");
-  EXPECT_EQ(message([] { BbobNoisyProblem(24, 1, 10); }), "bbob_noisy: function must be an integer in [101, 130], got 24");
-  EXPECT_EQ(message([] { BbobNoisyProblem(131, 1, 10); }), "bbob_noisy: function must be an integer in [101, 130], got 131");
+  EXPECT_EQ(message([] { BbobNoisyProblem(24, 1, 10); }),
+            "bbob_noisy: function must be an integer in [101, 130], got 24");
+  EXPECT_EQ(message([] { BbobNoisyProblem(131, 1, 10); }),
+            "bbob_noisy: function must be an integer in [101, 130], got 131");
 }
 
 }  // namespace

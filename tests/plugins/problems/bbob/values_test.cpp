@@ -81,7 +81,8 @@ TEST(BbobValues, EqualCocosAtFivePointsIncludingXopt) {
     const noisebench::bbob::Function f(c.function, c.instance, c.dimension);
     EXPECT_EQ(f.f_opt(), c.f_opt) << name_of(c);
     const Eigen::MatrixXd x = points(c, f.x_opt());
-    for (int k = 0; k < 5; ++k) expect_coco(f.value(x.col(k).data()), c.values[k], name_of(c) + " point " + std::to_string(k));
+    for (int k = 0; k < 5; ++k)
+      expect_coco(f.value(x.col(k).data()), c.values[k], name_of(c) + " point " + std::to_string(k));
     // x_opt gives f_opt.
     EXPECT_NEAR(f.value(x.col(0).data()), c.f_opt, 1e-12 * std::max(1.0, std::abs(c.f_opt))) << name_of(c);
   }

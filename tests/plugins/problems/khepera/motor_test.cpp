@@ -297,7 +297,8 @@ TEST(KheperaDegenerate, FourDegenerateBehavioursScoreFarBelowBraitenberg) {
     const char* name;
     nk::Controller* controller;
   };
-  const Named degenerate[] = {{"alternating", &alternating}, {"spin", &spin}, {"straight", &straight}, {"still", &still}};
+  const Named degenerate[] = {
+      {"alternating", &alternating}, {"spin", &spin}, {"straight", &straight}, {"still", &still}};
   std::printf("  mean fitness over %d episodes: braitenberg %.4f", kEpisodes, f_braitenberg);
   RecordProperty("braitenberg", std::to_string(f_braitenberg));
   std::uint64_t seed = 101;
@@ -305,8 +306,8 @@ TEST(KheperaDegenerate, FourDegenerateBehavioursScoreFarBelowBraitenberg) {
     const double f = mean_fitness(sim, *d.controller, kEpisodes, seed++);
     std::printf(", %s %.4f", d.name, f);
     RecordProperty(d.name, std::to_string(f));
-    EXPECT_LT(f, kDegenerateFraction * f_braitenberg) << d.name << " scores " << f << " against Braitenberg's "
-                                                      << f_braitenberg;
+    EXPECT_LT(f, kDegenerateFraction * f_braitenberg)
+        << d.name << " scores " << f << " against Braitenberg's " << f_braitenberg;
   }
   std::printf("\n");
   EXPECT_GT(f_braitenberg, 0.3);

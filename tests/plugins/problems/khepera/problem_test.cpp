@@ -167,8 +167,9 @@ TEST(KheperaProblem, RejectsInvalidParameters) {
   EXPECT_EQ(rejection({{"obstacle_controller", 7}}), obstacle + ", got 7");
   EXPECT_NE(rejection({{"wheel_acceleration", 0}}).find("khepera: wheel_acceleration must be a number > 0, got 0"),
             std::string::npos);
-  EXPECT_NE(rejection({{"motor_model", "instantaneous"}}).find("khepera: motor_model must be one of acceleration, instant"),
-            std::string::npos);
+  EXPECT_NE(
+      rejection({{"motor_model", "instantaneous"}}).find("khepera: motor_model must be one of acceleration, instant"),
+      std::string::npos);
   EXPECT_EQ(rejection({{"scenario", 3}, {"robots", 5}}), "(accepted)");
 }
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 namespace nk = noisebench::khepera;
-using noisebench::NeighbourhoodGraph;
 using nlohmann::json;
+using noisebench::NeighbourhoodGraph;
 
 namespace {
 
@@ -202,12 +202,12 @@ TEST(KheperaSwarm, RejectsInvalidParameters) {
             "khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean 'swarm'?");
   EXPECT_EQ(rejection({{"scenario", 2.5}}), "khepera: scenario must be 1, 2, 3 or \"swarm\", got 2.5");
   EXPECT_EQ(rejection({{"scenario", "swarm"}, {"robots", 1}}), "khepera: robots must be >= 2 in scenario swarm, got 1");
-  EXPECT_NE(rejection({{"scenario", "swarm"}, {"comm_loss", 1.5}}).find("khepera: comm_loss must"),
-            std::string::npos);
+  EXPECT_NE(rejection({{"scenario", "swarm"}, {"comm_loss", 1.5}}).find("khepera: comm_loss must"), std::string::npos);
   EXPECT_NE(rejection({{"scenario", "swarm"}, {"comm_range", 0}}).find("khepera: comm_range must be a number > 0"),
             std::string::npos);
-  EXPECT_NE(rejection({{"scenario", "swarm"}, {"comm_at", "start"}}).find("khepera: comm_at must be one of episode, end"),
-            std::string::npos);
+  EXPECT_NE(
+      rejection({{"scenario", "swarm"}, {"comm_at", "start"}}).find("khepera: comm_at must be one of episode, end"),
+      std::string::npos);
   EXPECT_NE(rejection({{"scenario", "swarm"}, {"robots", 1000}}).find("khepera: robots must fit in the arena"),
             std::string::npos);
   EXPECT_EQ(rejection({{"scenario", "swarm"}, {"robots", 16}, {"arena_size", 2.0}}), "(accepted)");

@@ -123,8 +123,7 @@ void Simulator::validate(const SimConfig& c) {
   if (!(c.enki.noise >= 0.0)) fail("enki_noise", "be >= 0", c.enki.noise);
   const Arena arena(c.arena_size, c.arena_corner);
   if (!(arena.inner_area(c.robot_radius + c.wall_clearance) > 0.0)) {
-    fail("robot_radius", "leave room for a robot (2 (robot_radius + wall_clearance) < arena_size)",
-         c.robot_radius);
+    fail("robot_radius", "leave room for a robot (2 (robot_radius + wall_clearance) < arena_size)", c.robot_radius);
   }
 }
 
@@ -608,14 +607,13 @@ FitnessTerms Simulator::fitness(std::size_t i) const noexcept {
   f.speed = b.sum_speed / n;
   f.turn = b.sum_turn / n;
   f.proximity = *std::max_element(b.sum_readings.begin(), b.sum_readings.end()) / n;
-  f.fitness = config_.fitness == FitnessVariant::episode
-                  ? f.speed * (1.0 - std::sqrt(f.turn)) * (1.0 - f.proximity)
-                  : b.sum_step_fitness / n;
+  f.fitness = config_.fitness == FitnessVariant::episode ? f.speed * (1.0 - std::sqrt(f.turn)) * (1.0 - f.proximity)
+                                                         : b.sum_step_fitness / n;
   return f;
 }
 
-void Simulator::run_episode(std::span<Controller* const> controllers, int steps, Rng& rng,
-                            std::span<FitnessTerms> out, StepObserver* observer) {
+void Simulator::run_episode(std::span<Controller* const> controllers, int steps, Rng& rng, std::span<FitnessTerms> out,
+                            StepObserver* observer) {
   if (controllers.size() < bodies_.size() || out.size() < bodies_.size()) {
     throw std::invalid_argument("khepera: run_episode needs one controller and one output per robot");
   }

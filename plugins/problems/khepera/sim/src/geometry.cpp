@@ -39,8 +39,8 @@ Arena::Arena(double size, double corner) : size_(size), corner_(corner) {
   }
   std::array<Vec2, kMaxWalls> v{};
   if (corner > 0.0) {
-    v = {Vec2{corner, 0.0}, Vec2{size - corner, 0.0}, Vec2{size, corner}, Vec2{size, size - corner},
-         Vec2{size - corner, size}, Vec2{corner, size}, Vec2{0.0, size - corner}, Vec2{0.0, corner}};
+    v = {Vec2{corner, 0.0},         Vec2{size - corner, 0.0}, Vec2{size, corner},       Vec2{size, size - corner},
+         Vec2{size - corner, size}, Vec2{corner, size},       Vec2{0.0, size - corner}, Vec2{0.0, corner}};
     count_ = 8;
   } else {
     v[0] = {0.0, 0.0};

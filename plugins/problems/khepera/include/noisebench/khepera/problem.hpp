@@ -72,16 +72,16 @@ enum class CommAt {
 };
 
 struct KheperaSettings {
-  int scenario = 1;            ///< 1, 2, 3 (also 3 for "swarm")
-  bool swarm = false;          ///< scenario "swarm": scenario 3 plus the contact graph
-  double comm_range = 0.2;     ///< swarm: contact distance between robot centres, m
+  int scenario = 1;         ///< 1, 2, 3 (also 3 for "swarm")
+  bool swarm = false;       ///< scenario "swarm": scenario 3 plus the contact graph
+  double comm_range = 0.2;  ///< swarm: contact distance between robot centres, m
   CommAt comm_at = CommAt::episode;
-  double comm_loss = 0.0;      ///< swarm: probability that a contact is lost
-  std::size_t robots = 2;      ///< per episode in scenario 3
+  double comm_loss = 0.0;  ///< swarm: probability that a contact is lost
+  std::size_t robots = 2;  ///< per episode in scenario 3
   int steps = 240;
   SimConfig sim;
   double init_half_width = 20.0;
-  double initial_output = 0.5; ///< neurons' previous output at the start of an episode
+  double initial_output = 0.5;  ///< neurons' previous output at the start of an episode
   /// Obstacle (scenario 2) and filler (scenario 3) controller: Braitenberg,
   /// or a NeuralController with `obstacle_weights`.
   bool obstacle_braitenberg = true;
@@ -168,9 +168,9 @@ class Khepera final : public Problem {
 
   KheperaSettings settings_;
   Simulator sim_;
-  std::unique_ptr<Controller> obstacle_;        // scenario 2 obstacle / scenario 3 filler
-  std::vector<NeuralController> learners_;      // one per robot slot
-  std::vector<Controller*> drivers_;            // what drives each robot this episode
+  std::unique_ptr<Controller> obstacle_;    // scenario 2 obstacle / scenario 3 filler
+  std::vector<NeuralController> learners_;  // one per robot slot
+  std::vector<Controller*> drivers_;        // what drives each robot this episode
   std::vector<FitnessTerms> terms_;
   NeighbourhoodGraph contacts_;  // swarm: this episode's contacts, by slot
   NeighbourhoodGraph graph_;     // swarm: the latest batch's graph, by column

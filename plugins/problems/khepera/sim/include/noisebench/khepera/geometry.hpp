@@ -35,8 +35,16 @@ struct Vec2 {
   constexpr Vec2 operator+(Vec2 o) const noexcept { return {x + o.x, y + o.y}; }
   constexpr Vec2 operator-(Vec2 o) const noexcept { return {x - o.x, y - o.y}; }
   constexpr Vec2 operator*(double s) const noexcept { return {x * s, y * s}; }
-  constexpr Vec2& operator+=(Vec2 o) noexcept { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) noexcept { x -= o.x; y -= o.y; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) noexcept {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) noexcept {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
   constexpr bool operator==(const Vec2&) const noexcept = default;
 };
 

@@ -73,8 +73,8 @@ enum class FitnessVariant {
 
 /// A sensor's mounting in the robot frame (x forward, y left).
 struct SensorMount {
-  Vec2 position;        ///< metres
-  double heading_deg;   ///< counter-clockwise from forward
+  Vec2 position;       ///< metres
+  double heading_deg;  ///< counter-clockwise from forward
 };
 
 /// Webots' Khepera I sensor layout (docs/khepera.md, "Sensors"): six at the
@@ -99,7 +99,7 @@ struct EnkiSensor {
   double m = 1200;
   double x0 = -0.9;
   double c = 7;
-  double noise = 20;          ///< standard deviation, raw units
+  double noise = 20;  ///< standard deviation, raw units
 };
 
 /// How a wheel's speed follows its command (docs/khepera.md, "Motors").
@@ -234,8 +234,8 @@ class Simulator {
   /// One evaluation: resets the controllers, places the robots randomly,
   /// runs `steps` steps and writes each robot's fitness to `out`
   /// (`out.size() >= robot_count()`). Increments episodes().
-  void run_episode(std::span<Controller* const> controllers, int steps, Rng& rng,
-                   std::span<FitnessTerms> out, StepObserver* observer = nullptr);
+  void run_episode(std::span<Controller* const> controllers, int steps, Rng& rng, std::span<FitnessTerms> out,
+                   StepObserver* observer = nullptr);
 
   /// Episodes run so far by this simulator.
   std::uint64_t episodes() const noexcept { return episodes_; }
@@ -246,8 +246,8 @@ class Simulator {
     Vec2 heading{1.0, 0.0};  // unit vector (cos, sin): no trigonometry per sub-step
     SensorReadings readings{};
     WheelCommand command;
-    WheelCommand motor;   // motor speeds at the end of the last step (acceleration model)
-    WheelCommand actual;  // mean speeds over the last step, after slip
+    WheelCommand motor;        // motor speeds at the end of the last step (acceleration model)
+    WheelCommand actual;       // mean speeds over the last step, after slip
     Vec2 half_turn{1.0, 0.0};  // rotation by half a sub-step's turn
     Vec2 turn{1.0, 0.0};       // by a whole sub-step's turn
     Vec2 mid{1.0, 0.0};        // heading at the current sub-step's midpoint
@@ -290,14 +290,14 @@ class Simulator {
   // The walls' lines as arrays over all Arena::kMaxWalls slots.
   std::array<double, Arena::kMaxWalls> wall_nx_{}, wall_ny_{}, wall_offset_{};
   int rays_per_sensor_ = 1;
-  double range_ = 0.05;     // of the selected model
+  double range_ = 0.05;  // of the selected model
   double inv_range_ = 20.0;
-  double reach_ = 0.0;      // farthest a sensor can see from the robot centre
-  double wall_slack_ = 0.0; // more than a robot can travel in a control step
-  double enki_raw0_ = 1.0;  // raw(0) of the enki model
-  double ramp_ = 1.0;       // most change of a motor speed in a step, fraction of v_max
+  double reach_ = 0.0;       // farthest a sensor can see from the robot centre
+  double wall_slack_ = 0.0;  // more than a robot can travel in a control step
+  double enki_raw0_ = 1.0;   // raw(0) of the enki model
+  double ramp_ = 1.0;        // most change of a motor speed in a step, fraction of v_max
   double inv_ramp_ = 1.0;
-  int steps_ = 0;           // since reset_fitness
+  int steps_ = 0;  // since reset_fitness
   std::uint64_t episodes_ = 0;
 };
 

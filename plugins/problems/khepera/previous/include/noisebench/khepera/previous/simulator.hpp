@@ -32,8 +32,8 @@ enum class FitnessVariant {
 
 /// A sensor's mounting in the robot frame (x forward, y left).
 struct SensorMount {
-  Vec2 position;        ///< metres
-  double heading_deg;   ///< counter-clockwise from forward
+  Vec2 position;       ///< metres
+  double heading_deg;  ///< counter-clockwise from forward
 };
 
 /// Webots' Khepera I sensor layout (docs/khepera.md table, W): six at the front,
@@ -58,7 +58,7 @@ struct EnkiSensor {
   double m = 1200;
   double x0 = -0.9;
   double c = 7;
-  double noise = 20;          ///< standard deviation, raw units
+  double noise = 20;  ///< standard deviation, raw units
 };
 
 /// Every number of the simulator, with docs/khepera.md's defaults.
@@ -168,8 +168,8 @@ class Simulator {
   /// One evaluation: resets the controllers, places the robots randomly,
   /// runs `steps` steps and writes each robot's fitness to `out`
   /// (`out.size() >= robot_count()`). Increments episodes().
-  void run_episode(std::span<Controller* const> controllers, int steps, Rng& rng,
-                   std::span<FitnessTerms> out, StepObserver* observer = nullptr);
+  void run_episode(std::span<Controller* const> controllers, int steps, Rng& rng, std::span<FitnessTerms> out,
+                   StepObserver* observer = nullptr);
 
   /// Episodes run so far by this simulator.
   std::uint64_t episodes() const noexcept { return episodes_; }
@@ -221,12 +221,12 @@ class Simulator {
   // The walls' lines as arrays over all Arena::kMaxWalls slots.
   std::array<double, Arena::kMaxWalls> wall_nx_{}, wall_ny_{}, wall_offset_{};
   int rays_per_sensor_ = 1;
-  double range_ = 0.05;     // of the selected model
+  double range_ = 0.05;  // of the selected model
   double inv_range_ = 20.0;
-  double reach_ = 0.0;      // farthest a sensor can see from the robot centre
-  double wall_slack_ = 0.0; // more than a robot can travel in a control step
-  double enki_raw0_ = 1.0;  // raw(0) of the enki model
-  int steps_ = 0;           // since reset_fitness
+  double reach_ = 0.0;       // farthest a sensor can see from the robot centre
+  double wall_slack_ = 0.0;  // more than a robot can travel in a control step
+  double enki_raw0_ = 1.0;   // raw(0) of the enki model
+  int steps_ = 0;            // since reset_fitness
   std::uint64_t episodes_ = 0;
 };
 
