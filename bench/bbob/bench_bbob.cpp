@@ -11,6 +11,8 @@
 //                         inline_ns (per evaluation), ratio = plugin / inline and
 //                         max_rel_diff between the two values.
 // Goal: ratio <= 1.2.
+#include "bench_support.hpp"
+
 #include "bbob.hpp"
 
 #include <noisebench/loader.hpp>
@@ -30,14 +32,7 @@ namespace {
 
 constexpr int kBatch = 20;
 
-const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using noisebench::bench::registry;
 
 Eigen::MatrixXd batch(int d) {
   noisebench::Rng rng(42);
@@ -161,11 +156,7 @@ void inline_gallagher(const noisebench::bbob::Function& f, const Eigen::MatrixXd
   }
 }
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 void bm_ratio(benchmark::State& state, int id, int d) {
   try {

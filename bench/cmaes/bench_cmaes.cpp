@@ -26,6 +26,8 @@
 //                               evaluation) and pagmo_over_plugin = pagmo_ns /
 //                               plugin_ns, with the best value each reached.
 // Goal: pagmo_over_plugin >= 1 (no slower than pagmo2) in both dimensions.
+#include "bench_support.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -60,14 +62,7 @@ int default_lambda(int n) { return 4 + static_cast<int>(std::floor(3.0 * std::lo
 /// short of the numerical floor of either code.
 int generations(int n) { return n <= 30 ? 1000 : 1200; }
 
-const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using noisebench::bench::registry;
 
 /// One run of the plugin with `budget` evaluations; returns the best value
 /// it observed (its believed value with "recommend": "best").
@@ -121,11 +116,7 @@ void bm_plugin(benchmark::State& state, int n) {
 
 /// CPU time of this thread: unlike wall time it does not count the time the
 /// machine spends on other work, which matters on a shared build host.
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 #if defined(NOISEBENCH_BENCH_PAGMO)
 /// Sphere-n as a pagmo user-defined problem.

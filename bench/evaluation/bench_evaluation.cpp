@@ -23,6 +23,8 @@
 // evaluate one point per call, such as pagmo2's through its fitness()).
 // Points cycle through 64 fixed batches drawn uniformly from [-5.12, 5.12]^30.
 // Goal: ratio <= 1.10 for gaussian, batch 20.
+#include "bench_support.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/rng.hpp>
@@ -42,20 +44,9 @@ constexpr Eigen::Index kPool = 64;
 constexpr double kSigma = 1.0;
 constexpr std::int64_t kBudget = std::numeric_limits<std::int64_t>::max() / 2;
 
-const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using noisebench::bench::registry;
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 /// kPool batches of `batch` points, side by side.
 Eigen::MatrixXd candidate_pool(Eigen::Index batch) {

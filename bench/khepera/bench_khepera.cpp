@@ -20,6 +20,8 @@
 // The `per_eval` counter is the time per scored evaluation (scenario 3
 // scores R candidates per episode). Goal (docs/khepera.md): a scenario-1
 // evaluation in at most 24 us.
+#include "bench_support.hpp"
+
 #include <noisebench/khepera/previous/simulator.hpp>
 #include <noisebench/khepera/problem.hpp>
 #include <noisebench/khepera/simulator.hpp>
@@ -92,11 +94,7 @@ void simulator_benchmark(benchmark::State& state, Make make) {
   per_eval_counter(state, evaluations);
 }
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 // Scenario-1 episodes of the same candidates in the current simulator (its
 // default motor model) and in the previous one, in alternating blocks.

@@ -22,6 +22,8 @@
 // <algorithm> is cmaes and de with pagmo2's defaults as the presets set them:
 // ftol = xtol = 0 (the budget is the stopping rule) and, for cmaes,
 // force_bounds true (a bounded problem). Goal: ratio <= 1.10.
+#include "bench_support.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -49,20 +51,9 @@ constexpr unsigned kGenerations = 400;
 constexpr std::int64_t kBudget = kPopulation * (kGenerations + 1);
 constexpr std::uint64_t kSeed = 2005;
 
-const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using noisebench::bench::registry;
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 /// One run of the plugin component; returns its believed best value.
 class PluginRun {

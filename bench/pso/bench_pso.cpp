@@ -33,6 +33,8 @@
 //                            ratio = plugin / hand, and identical (1 when both
 //                            end with the bit-identical best value).
 // Goals: ratio <= 1.1 and pagmo_over_plugin >= 8.
+#include "bench_support.hpp"
+
 #include <noisebench/evaluation.hpp>
 #include <noisebench/loader.hpp>
 #include <noisebench/optimizer.hpp>
@@ -61,14 +63,7 @@ constexpr int kSwarm = 20;
 constexpr std::int64_t kBudget = 8000;
 constexpr std::uint64_t kSeed = 2005;
 
-const noisebench::Registry& registry() {
-  static const std::unique_ptr<noisebench::Registry> reg = [] {
-    auto r = std::make_unique<noisebench::Registry>();
-    r->load_directory(NOISEBENCH_BENCH_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using noisebench::bench::registry;
 
 /// One run of the plugin; returns its believed best value.
 class PluginRun {
@@ -193,11 +188,7 @@ void bm_hand(benchmark::State& state) {
 
 /// CPU time of this thread: unlike wall time it does not count the time the
 /// machine spends on other work, which matters on a shared build host.
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 #if defined(NOISEBENCH_BENCH_PAGMO)
 /// pagmo2's runs are what Google Benchmark times; between them the plugin runs

@@ -13,6 +13,8 @@
 //
 // Candidates cycle through 64 fixed draws from the initialisation box
 // [-20, 20]^22. Goal: the graph adds little to an episode (ratio near 1).
+#include "bench_support.hpp"
+
 #include <noisebench/khepera/problem.hpp>
 
 #include <benchmark/benchmark.h>
@@ -36,11 +38,7 @@ Eigen::MatrixXd candidate_pool(std::uint64_t seed) {
   return x;
 }
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using noisebench::bench::thread_seconds;
 
 void versus_scenario3(benchmark::State& state, int robots) {
   nk::Khepera swarm({{"scenario", "swarm"}, {"robots", robots}, {"comm_range", 0.2}});

@@ -221,16 +221,7 @@ class Neighbourhood {
       for (int i = 0; i < n_; ++i) best[i] = b;
       return;
     }
-    for (int i = 0; i < n_; ++i) {
-      const int begin = offsets_[static_cast<std::size_t>(i)];
-      const int end = offsets_[static_cast<std::size_t>(i) + 1];
-      int b = indices_[static_cast<std::size_t>(begin)];
-      for (int e = begin + 1; e < end; ++e) {
-        const int j = indices_[static_cast<std::size_t>(e)];
-        if (noisebench::better(sense, values[j], values[b])) b = j;
-      }
-      best[i] = b;
-    }
+    for (int i = 0; i < n_; ++i) best[i] = best_in_table(i, values, sense);
   }
 
   /// The best neighbour of particle i alone (ties: lowest index), from the
@@ -245,6 +236,13 @@ class Neighbourhood {
       }
       return b;
     }
+    return best_in_table(i, values, sense);
+  }
+
+ private:
+  // Particle i's best neighbour in the fixed table (ties: lowest index).
+  template <class Values>
+  int best_in_table(int i, const Values& values, Sense sense) const noexcept {
     const int begin = offsets_[static_cast<std::size_t>(i)];
     const int end = offsets_[static_cast<std::size_t>(i) + 1];
     int b = indices_[static_cast<std::size_t>(begin)];
@@ -255,7 +253,6 @@ class Neighbourhood {
     return b;
   }
 
- private:
   // Self and the graph's neighbours in ascending order, strictly better wins:
   // the same order and tie rule as the fixed tables, so a complete graph
   // gives exactly `global` and a ring graph exactly `ring`.
