@@ -192,6 +192,36 @@ TEST(ProximityNeighbourhood, MapsSampleColumnsToParticlesAndUnitesWithinAnIterat
   EXPECT_EQ(hood.degree_sum(), 2);
 }
 
+TEST(ProximityNeighbourhood, WithoutSelfAParticleWithGraphNeighboursLeavesItselfOut) {
+  using noisebench::pso::Neighbourhood;
+  using noisebench::pso::Topology;
+  NeighbourhoodGraph g(3);
+  g.connect(0, 1);
+  const std::vector<double> values{1.0, 3.0, 2.0};
+  std::vector<int> best(3);
+  Neighbourhood with_self(Topology::proximity, 3, 1, true);
+  with_self.observe(Publishing(g), 1, Neighbourhood::Update::replace);
+  with_self.best(values, noisebench::Sense::minimize, best);
+  EXPECT_EQ(best, (std::vector<int>{0, 0, 2}));
+  // Particle 0 follows its only neighbour although it is itself better;
+  // particle 2, alone in the graph, still follows itself.
+  Neighbourhood without_self(Topology::proximity, 3, 1, false);
+  without_self.observe(Publishing(g), 1, Neighbourhood::Update::replace);
+  without_self.best(values, noisebench::Sense::minimize, best);
+  EXPECT_EQ(best, (std::vector<int>{1, 0, 2}));
+}
+
+TEST(Proximity, AsynchronousUpdatesAreRefused) {
+  try {
+    pso_test::registry().make_optimizer("pso", json{{"topology", "proximity"}, {"update", "asynchronous"}});
+    FAIL() << "accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("update must be \"synchronous\" with topology \"proximity\""),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(NeighbourhoodGraph, KeepsSortedUndirectedEdgesWithoutSelfLoops) {
   NeighbourhoodGraph g(5);
   g.connect(3, 1);
