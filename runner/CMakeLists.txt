@@ -1,5 +1,6 @@
 # The `noisebench` command. Each subcommand lives in its own source file
-# (src/<command>.cpp) and registers itself from main.cpp.
+# (src/commands/<command>.cpp) and registers itself from main.cpp; where and
+# how runs execute is in src/execution/.
 find_package(Git QUIET)
 set(NOISEBENCH_GIT_COMMIT "unknown")
 if(GIT_FOUND)
@@ -11,14 +12,30 @@ if(GIT_FOUND)
   endif()
 endif()
 
-file(GLOB _runner_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-add_executable(noisebench ${_runner_sources})
+add_executable(noisebench
+  src/main.cpp
+  src/commands/bench.cpp
+  src/commands/check_components.cpp
+  src/commands/check_plugin.cpp
+  src/commands/evaluate.cpp
+  src/commands/export.cpp
+  src/commands/info.cpp
+  src/commands/merge.cpp
+  src/commands/replay.cpp
+  src/commands/report.cpp
+  src/commands/run.cpp
+  src/execution/distributed.cpp
+  src/execution/executor.cpp
+  src/execution/interrupt.cpp
+  src/execution/isolate.cpp
+  src/execution/progress.cpp
+  src/execution/run_support.cpp)
 target_include_directories(noisebench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(noisebench PRIVATE noisebench::core noisebench::reports CLI11::CLI11 fmt::fmt Threads::Threads)
 target_compile_definitions(noisebench PRIVATE
   NOISEBENCH_GIT_COMMIT="${NOISEBENCH_GIT_COMMIT}"
   NOISEBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-# `run` under mpirun (src/distributed.cpp) uses the MPI C API. CMake finds
+# `run` under mpirun (src/execution/distributed.cpp) uses the MPI C API. CMake finds
 # MPI's C component only in a project with the C language enabled; in a
 # C++-only configuration the CXX component gives the same headers and library.
 if(NOISEBENCH_WITH_MPI AND NOT MPI_C_FOUND)

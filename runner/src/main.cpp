@@ -1,5 +1,5 @@
 // noisebench: run, validate, list, describe (and more) from the command line.
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/version.hpp>

@@ -11,8 +11,8 @@ set_target_properties(sdk_misbehaving PROPERTIES
 
 noisebench_add_test(sdk_test
   SOURCES conformance_test.cpp check_plugin_command_test.cpp
-          "${PROJECT_SOURCE_DIR}/runner/src/check_plugin.cpp"
-          "${PROJECT_SOURCE_DIR}/runner/src/check_components.cpp"
+          "${PROJECT_SOURCE_DIR}/runner/src/commands/check_plugin.cpp"
+          "${PROJECT_SOURCE_DIR}/runner/src/commands/check_components.cpp"
   LIBRARIES CLI11::CLI11 fmt::fmt
   DEPENDS sdk_misbehaving)
 target_include_directories(sdk_test PRIVATE "${PROJECT_SOURCE_DIR}/runner/src")

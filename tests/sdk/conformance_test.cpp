@@ -1,8 +1,8 @@
-// The conformance checker (runner/src/check_plugin.cpp) in-process: every
+// The conformance checker (runner/src/commands/check_plugin.cpp) in-process: every
 // bundled plugin passes every check; each broken component fails the check
 // that covers its fault, with a message saying what is wrong; the broken
 // fixture libraries fail to load or to create as they should.
-#include "check_plugin.hpp"
+#include "commands/check_plugin.hpp"
 
 #include <noisebench/error.hpp>
 

@@ -7,8 +7,8 @@
 // each kept run's trace copied. The lines are copied byte for byte. The
 // result is a store like any other: `run --resume` accepts it and runs what
 // is still missing.
-#include "commands.hpp"
-#include "run_support.hpp"
+#include "commands/commands.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>

@@ -2,11 +2,11 @@
 // or of forked children (--isolate), appending each finished run to the
 // results store, and prints the summary table. Under an MPI launcher the same
 // command distributes the runs over the ranks (distributed.cpp).
-#include "commands.hpp"
-#include "executor.hpp"
-#include "interrupt.hpp"
-#include "progress.hpp"
-#include "run_support.hpp"
+#include "commands/commands.hpp"
+#include "execution/executor.hpp"
+#include "execution/interrupt.hpp"
+#include "execution/progress.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/execute.hpp>

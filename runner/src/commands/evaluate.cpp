@@ -11,7 +11,7 @@
 // Without --true the problem's evaluate() is called with an Rng seeded by
 // --seed (the noise of an intrinsically stochastic problem); with --true its
 // noise-free evaluate_true(). All points go in one batch, in file order.
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/params.hpp>

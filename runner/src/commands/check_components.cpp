@@ -4,7 +4,7 @@
 // 3-d sphere) that counts what it is asked to evaluate, so that the budget,
 // the bounds and the reaction to a failing problem can be checked without
 // trusting the optimizer's own report.
-#include "check_components.hpp"
+#include "commands/check_components.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/evaluation.hpp>

@@ -1,7 +1,7 @@
 // list, describe and validate: commands that read plugins and matrices
 // without running anything.
-#include "commands.hpp"
-#include "run_support.hpp"
+#include "commands/commands.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>

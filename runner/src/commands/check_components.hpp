@@ -2,7 +2,7 @@
 // the public entry point is check_plugin.hpp).
 #pragma once
 
-#include "check_plugin.hpp"
+#include "commands/check_plugin.hpp"
 
 #include <cstdint>
 #include <functional>

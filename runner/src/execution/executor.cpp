@@ -1,6 +1,6 @@
 // The thread-pool executor, and the text form of a finished run shared by
 // the isolated executor's pipes and the MPI messages.
-#include "executor.hpp"
+#include "execution/executor.hpp"
 
 #include <fmt/format.h>
 

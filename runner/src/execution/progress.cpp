@@ -1,6 +1,6 @@
 // Progress line: see progress.hpp. Rates count this invocation only, so a
 // resumed run shows its own speed rather than a diluted average.
-#include "progress.hpp"
+#include "execution/progress.hpp"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // noisebench report: tables, figures and timing of a results directory as a
 // self-contained HTML page plus Markdown, LaTeX and CSV (reports/report.hpp).
-#include "commands.hpp"
-#include "run_support.hpp"
+#include "commands/commands.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/reports/report.hpp>

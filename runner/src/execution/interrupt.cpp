@@ -1,8 +1,8 @@
 // The SIGINT handler does only async-signal-safe things: a lock-free atomic
 // increment, write(2) of a fixed notice, and _exit(2).
-#include "interrupt.hpp"
+#include "execution/interrupt.hpp"
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 #include <unistd.h>
 

@@ -2,9 +2,9 @@
 // components (descriptor, schema, create/destroy, library-wide checks) and
 // the subcommand. The per-kind checks live in check_components.cpp; the
 // contract they test is the one documented in docs/writing-plugins.md.
-#include "check_plugin.hpp"
-#include "check_components.hpp"
-#include "commands.hpp"
+#include "commands/check_plugin.hpp"
+#include "commands/check_components.hpp"
+#include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>

@@ -9,7 +9,7 @@
 //   optimizer/<label>/<problem>      one whole run at the cell's budget, and the
 //                                    optimizer's own time per evaluation
 //   khepera/scenario:<s>             one robot-task evaluation
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/evaluation.hpp>

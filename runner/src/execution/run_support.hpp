@@ -3,8 +3,8 @@
 // recording a finished run, and the closing summary.
 #pragma once
 
-#include "commands.hpp"
-#include "progress.hpp"
+#include "commands/commands.hpp"
+#include "execution/progress.hpp"
 
 #include <noisebench/execute.hpp>
 #include <noisebench/matrix.hpp>

@@ -16,9 +16,9 @@
 // Only main threads call MPI (MPI_THREAD_FUNNELED); waits poll with short
 // sleeps instead of blocking calls, which many MPI libraries implement by
 // spinning a core that the runs need.
-#include "executor.hpp"
-#include "interrupt.hpp"
-#include "run_support.hpp"
+#include "execution/executor.hpp"
+#include "execution/interrupt.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 

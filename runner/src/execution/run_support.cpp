@@ -1,5 +1,5 @@
 // Shards, the run list, default parallelism, recording a finished run.
-#include "run_support.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 

@@ -1,7 +1,7 @@
 // noisebench export: a results directory as tidy CSV or in the IOHprofiler
 // (IOHanalyzer) layout (reports/export.hpp).
-#include "commands.hpp"
-#include "run_support.hpp"
+#include "commands/commands.hpp"
+#include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/reports/export.hpp>

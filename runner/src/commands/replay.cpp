@@ -3,7 +3,7 @@
 // (for the robot task: the trajectory, sensor readings and wheel speeds per
 // step). The file lands in RESULTS/trajectories/, where `noisebench report`
 // draws it in the arena.
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>
