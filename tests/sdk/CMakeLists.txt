@@ -9,13 +9,11 @@ set_target_properties(sdk_misbehaving PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/fixtures"
   OUTPUT_NAME misbehaving)
 
+# The checker is the runner library's (runner/src/commands/check_plugin.hpp).
 noisebench_add_test(sdk_test
   SOURCES conformance_test.cpp check_plugin_command_test.cpp
-          "${PROJECT_SOURCE_DIR}/runner/src/commands/check_plugin.cpp"
-          "${PROJECT_SOURCE_DIR}/runner/src/commands/check_components.cpp"
-  LIBRARIES CLI11::CLI11 fmt::fmt
+  LIBRARIES noisebench::runner fmt::fmt
   DEPENDS sdk_misbehaving)
-target_include_directories(sdk_test PRIVATE "${PROJECT_SOURCE_DIR}/runner/src")
 target_compile_definitions(sdk_test PRIVATE NOISEBENCH_TEST_MISBEHAVING="$<TARGET_FILE:sdk_misbehaving>")
 
 # Installs the whole build into a temporary prefix, builds

@@ -9,6 +9,7 @@
 //   optimizer/<label>/<problem>      one whole run at the cell's budget, and the
 //                                    optimizer's own time per evaluation
 //   khepera/scenario:<s>             one robot-task evaluation
+#include "commands/bench.hpp"
 #include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
@@ -191,85 +192,79 @@ void register_optimizer(const Registry& reg, const Matrix& m, const Cell& cell) 
   });
 }
 
+/// Google Benchmark's command line: the program name, the arguments this
+/// command does not know, and --out. ConfigError on a flag it refuses.
+void initialise_benchmark(const BenchOptions& o, const Globals& g) {
+  std::vector<std::string> args{g.argv.empty() ? "noisebench" : g.argv[0]};
+  for (const auto& extra : o.benchmark_args) args.push_back(extra);
+  if (!o.out.empty()) {
+    args.push_back("--benchmark_out=" + o.out);
+    args.push_back("--benchmark_out_format=json");
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  int argc = static_cast<int>(argv.size());
+  benchmark::Initialize(&argc, argv.data());
+  if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) {
+    throw ConfigError("bench: unrecognised arguments (see --help for the Google Benchmark flags)");
+  }
+}
+
+/// The versions, the matrix and every plugin it uses, in the benchmark context.
+void add_context(const Registry& reg, const Matrix& m) {
+  benchmark::AddCustomContext("noisebench_version", kSdkVersion);
+  benchmark::AddCustomContext("noisebench_build_type", NOISEBENCH_BUILD_TYPE);
+  benchmark::AddCustomContext("noisebench_matrix", m.name);
+  std::set<std::string> used;
+  for (const auto& c : m.cells) {
+    used.insert(c.problem.plugin);
+    used.insert(c.optimizer.plugin);
+    for (const auto& l : c.noise.layers) used.insert(l.plugin);
+  }
+  for (const auto& name : used) {
+    const ComponentInfo* info = reg.find(name);
+    benchmark::AddCustomContext("plugin:" + name,
+                                fmt::format("{} ({})", info->version, info->library.filename().string()));
+  }
+}
+
+/// One benchmark per distinct problem instance (and batch size), noise stack and cell.
+void register_all(const Registry& reg, const Matrix& m, const std::vector<Eigen::Index>& batches) {
+  std::set<std::string> seen;
+  for (const auto& c : m.cells) {
+    const std::string key = c.problem.plugin + c.problem.params.dump();
+    if (!seen.insert("p" + key).second) continue;
+    if (c.problem.plugin == "khepera") {
+      register_problem(reg, c.problem,
+                       c.problem.params.value("scenario", 1) == 3 ? c.problem.params.value("robots", 2) : 1);
+    } else {
+      for (auto b : batches) register_problem(reg, c.problem, b);
+    }
+  }
+  for (const auto& c : m.cells) {
+    if (!seen.insert("n" + c.noise.label).second) continue;
+    register_noise(reg, c.noise, c.problem);
+  }
+  for (const auto& c : m.cells) {
+    if (!seen.insert("o" + c.optimizer.label + "|" + c.problem.label).second) continue;
+    register_optimizer(reg, m, c);
+  }
+}
+
 }  // namespace
 
-void add_bench_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::string matrix;
-    std::string out;
-    std::vector<Eigen::Index> batches{1, 20};
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("bench", "time every component a matrix uses with Google Benchmark");
-  cmd->add_option("matrix", o->matrix, "matrix file (JSON)")->required();
-  cmd->add_option("--out", o->out, "also write Google Benchmark JSON to this file");
-  cmd->add_option("--batch", o->batches, "batch sizes for the problem benchmarks (default 1 20)");
-  // Unknown arguments belong to Google Benchmark: keep them here instead of
-  // passing them up to the main command, which would refuse them.
-  cmd->allow_extras();
-  cmd->fallthrough(false);
-  cmd->add_option("--plugin-dir", g.plugin_dirs, "extra directory to load plugins from (repeatable)");
-  cmd->add_flag("-q,--quiet", g.quiet, "accepted for symmetry with run; Google Benchmark prints its own table");
-  cmd->footer("Other arguments go to Google Benchmark, e.g. --benchmark_filter=optimizer/ --benchmark_min_time=0.05");
-  cmd->callback([&g, o, cmd] {
-    const auto reg = g.registry();
-    const Matrix m = Matrix::load(o->matrix, *reg);
-
-    std::vector<std::string> args{g.argv.empty() ? "noisebench" : g.argv[0]};
-    for (const auto& extra : cmd->remaining()) args.push_back(extra);
-    if (!o->out.empty()) {
-      args.push_back("--benchmark_out=" + o->out);
-      args.push_back("--benchmark_out_format=json");
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    int argc = static_cast<int>(argv.size());
-    benchmark::Initialize(&argc, argv.data());
-    if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) {
-      throw ConfigError("bench: unrecognised arguments (see --help for the Google Benchmark flags)");
-    }
-    for (auto b : o->batches) {
-      if (b < 1) throw ConfigError(fmt::format("bench: --batch must be >= 1, got {}", b));
-    }
-
-    benchmark::AddCustomContext("noisebench_version", kSdkVersion);
-    benchmark::AddCustomContext("noisebench_build_type", NOISEBENCH_BUILD_TYPE);
-    benchmark::AddCustomContext("noisebench_matrix", m.name);
-    std::set<std::string> used;
-    for (const auto& c : m.cells) {
-      used.insert(c.problem.plugin);
-      used.insert(c.optimizer.plugin);
-      for (const auto& l : c.noise.layers) used.insert(l.plugin);
-    }
-    for (const auto& name : used) {
-      const ComponentInfo* info = reg->find(name);
-      benchmark::AddCustomContext("plugin:" + name,
-                                  fmt::format("{} ({})", info->version, info->library.filename().string()));
-    }
-
-    // One benchmark per distinct problem instance, noise stack and cell.
-    std::set<std::string> seen;
-    for (const auto& c : m.cells) {
-      const std::string key = c.problem.plugin + c.problem.params.dump();
-      if (!seen.insert("p" + key).second) continue;
-      if (c.problem.plugin == "khepera") {
-        register_problem(*reg, c.problem,
-                         c.problem.params.value("scenario", 1) == 3 ? c.problem.params.value("robots", 2) : 1);
-      } else {
-        for (auto b : o->batches) register_problem(*reg, c.problem, b);
-      }
-    }
-    for (const auto& c : m.cells) {
-      if (!seen.insert("n" + c.noise.label).second) continue;
-      register_noise(*reg, c.noise, c.problem);
-    }
-    for (const auto& c : m.cells) {
-      if (!seen.insert("o" + c.optimizer.label + "|" + c.problem.label).second) continue;
-      register_optimizer(*reg, m, c);
-    }
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-  });
+int bench_command(const BenchOptions& o, const Globals& g) {
+  const auto reg = g.registry();
+  const Matrix m = Matrix::load(o.matrix, *reg);
+  initialise_benchmark(o, g);
+  for (auto b : o.batches) {
+    if (b < 1) throw ConfigError(fmt::format("bench: --batch must be >= 1, got {}", b));
+  }
+  add_context(*reg, m);
+  register_all(*reg, m, o.batches);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return kExitOk;
 }
 
 }  // namespace noisebench::cli

@@ -197,87 +197,248 @@ std::string check_info(const ProblemInfo& info) {
   return "";
 }
 
+/// What the problem checks share: the component, its parameters, and what
+/// the earlier checks saw (the info, the candidates and their first values).
+struct ProblemCase {
+  const Registry& registry;
+  const ComponentInfo& c;
+  const nlohmann::json& params;
+  ProblemInfo info;
+  Eigen::MatrixXd x;
+  Eigen::VectorXd first, first_true;
+};
+
+/// create: an instance with the parameters, its info kept, destroyed.
+CheckResult problem_create(ProblemCase& p) {
+  auto problem = p.registry.create_problem(p.c.name, p.params);
+  p.info = problem->info();
+  problem.reset();
+  return CheckResult{true, p.c.name, "create", "created with the default parameters and destroyed"};
+}
+
+/// info: dimension, bounds, init box and optimum make sense.
+CheckResult problem_info(const ProblemCase& p) {
+  const ProblemInfo& info = p.info;
+  const std::string e = check_info(info);
+  if (!e.empty()) return CheckResult{false, p.c.name, "info", e};
+  return CheckResult{true, p.c.name, "info",
+                     fmt::format("dimension {}, {}, {}{}", info.dimension, to_string(info.sense),
+                                 info.bounds ? "bounded" : (info.init_box ? "init box" : "unbounded, no init box"),
+                                 info.stochastic ? ", stochastic" : "")};
+}
+
+/// evaluate: a batch gives finite values (and noise-free ones equal to them
+/// for a deterministic problem); the values are kept for the later checks.
+CheckResult problem_evaluate(ProblemCase& p) {
+  const std::string& name = p.c.name;
+  auto problem = p.registry.create_problem(name, p.params);
+  Rng rng(kProblemSeed);
+  problem->evaluate(p.x, p.first, rng);
+  if (auto i = first_non_finite(p.first); i >= 0) {
+    return CheckResult{false, name, "evaluate", fmt::format("value {} of a batch of {} is {}", i, kBatch, p.first[i])};
+  }
+  if (p.info.has_true_value) {
+    problem->evaluate_true(p.x, p.first_true);
+    if (auto i = first_non_finite(p.first_true); i >= 0) {
+      return CheckResult{false, name, "evaluate",
+                         fmt::format("noise-free value {} of a batch of {} is {}", i, kBatch, p.first_true[i])};
+    }
+    if (!p.info.stochastic && p.first != p.first_true) {
+      return CheckResult{false, name, "evaluate",
+                         "a deterministic problem's evaluate must equal its evaluate_true (noise comes from the "
+                         "noise stack)"};
+    }
+  }
+  return CheckResult{true, name, "evaluate", fmt::format("{} finite values", kBatch)};
+}
+
+/// batch: a deterministic problem's batch equals its candidates one by one.
+CheckResult problem_batch(const ProblemCase& p) {
+  const std::string& name = p.c.name;
+  if (p.info.stochastic) return CheckResult{true, name, "batch", "not applicable: stochastic problem"};
+  auto problem = p.registry.create_problem(name, p.params);
+  Rng rng(kProblemSeed);
+  Eigen::VectorXd one(1);
+  for (Eigen::Index j = 0; j < kBatch; ++j) {
+    problem->evaluate(p.x.col(j), one, rng);
+    if (one[0] != p.first[j]) {
+      return CheckResult{false, name, "batch",
+                         fmt::format("candidate {} alone gives {}, in the batch {}", j, one[0], p.first[j])};
+    }
+  }
+  return CheckResult{true, name, "batch", "a batch equals its candidates evaluated one by one"};
+}
+
+/// determinism: a fresh instance with the same seed gives the same bits.
+CheckResult problem_determinism(const ProblemCase& p) {
+  const std::string& name = p.c.name;
+  auto problem = p.registry.create_problem(name, p.params);
+  Rng rng(kProblemSeed);
+  Eigen::VectorXd again(kBatch);
+  problem->evaluate(p.x, again, rng);
+  if (!same_bits(p.first, again)) {
+    return CheckResult{false, name, "determinism",
+                       "a fresh instance with the same seed gave different values (draw only from the Rng "
+                       "handed in; keep no global state)"};
+  }
+  if (p.info.has_true_value) {
+    problem->evaluate_true(p.x, again);
+    if (!same_bits(p.first_true, again)) {
+      return CheckResult{false, name, "determinism", "evaluate_true gave different values on a fresh instance"};
+    }
+  }
+  return CheckResult{true, name, "determinism", "same seed, bit-identical values"};
+}
+
+/// What the optimizer checks share: the component, its parameters, the budget.
+struct OptimizerCase {
+  const Registry& registry;
+  const ComponentInfo& c;
+  const nlohmann::json& params;
+  std::int64_t budget;
+
+  RunRecord run(std::int64_t fail_after) const { return run_on_reference(registry, c, params, budget, fail_after); }
+};
+
+/// run: the first run's result and iteration reports are sane.
+CheckResult judge_run(const std::string& name, const RunRecord& first) {
+  const auto& r = first.result;
+  auto fail = [&](std::string why) { return CheckResult{false, name, "run", std::move(why)}; };
+  if (first.failed) return fail(fmt::format("the objective failed: {}", first.failure));
+  if (r.recommendation.size() != kReferenceDimension) {
+    return fail(
+        fmt::format("recommendation must have {} coordinates, got {}", kReferenceDimension, r.recommendation.size()));
+  }
+  if (auto i = first_non_finite(r.recommendation); i >= 0) {
+    return fail(fmt::format("recommendation coordinate {} is {}", i, r.recommendation[i]));
+  }
+  if (r.population.cols() != r.population_believed.size() ||
+      (r.population.cols() > 0 && r.population.rows() != kReferenceDimension)) {
+    return fail(fmt::format("population is {}x{} with {} believed values", r.population.rows(), r.population.cols(),
+                            r.population_believed.size()));
+  }
+  const auto& t = first.trace;
+  if (t.iterations.empty()) return fail("no iteration was reported to the observer");
+  if (t.wrong_size) return fail("an iteration report's recommendation has the wrong size");
+  for (std::size_t i = 1; i < t.iterations.size(); ++i) {
+    if (t.iterations[i] <= t.iterations[i - 1]) return fail("iteration numbers must increase");
+    if (t.evaluations[i] < t.evaluations[i - 1]) return fail("reported evaluations must not decrease");
+  }
+  if (t.evaluations.back() > first.used) {
+    return fail(fmt::format("reported {} evaluations, the objective counted {}", t.evaluations.back(), first.used));
+  }
+  return CheckResult{true, name, "run",
+                     fmt::format("{} iterations, {} evaluations, f(recommendation) = {:.3g}", t.iterations.size(),
+                                 first.used, r.recommendation.squaredNorm())};
+}
+
+/// bounds: every candidate of the first run inside the problem's bounds.
+CheckResult judge_bounds(const std::string& name, const RunRecord& first) {
+  if (first.outside == 0) return CheckResult{true, name, "bounds", "every candidate inside the bounds"};
+  return CheckResult{false, name, "bounds",
+                     fmt::format("{} of {} candidates outside the problem's bounds", first.outside, first.evaluated)};
+}
+
+/// budget: the first run stayed within it and stopped when the objective did.
+CheckResult judge_budget(const std::string& name, const RunRecord& first, std::int64_t budget) {
+  if (first.evaluated != first.used || first.used > budget) {
+    return {false, name, "budget",
+            fmt::format("the problem evaluated {} candidates, the objective counted {} of {}", first.evaluated,
+                        first.used, budget)};
+  }
+  if (first.calls_after_stop > kMaxCallsAfterStop) {
+    return {false, name, "budget",
+            fmt::format("called evaluate {} times after the objective stopped (check objective.stopped())",
+                        first.calls_after_stop)};
+  }
+  return {true, name, "budget", fmt::format("used {} of {} evaluations", first.used, budget)};
+}
+
+/// determinism: a second run with the same seeds gives the same bits.
+CheckResult optimizer_determinism(const OptimizerCase& o, const RunRecord& first) {
+  const RunRecord again = o.run(-1);
+  auto differs = [&](const char* what) {
+    return CheckResult{false, o.c.name, "determinism",
+                       fmt::format("two runs with the same seeds differ in {} (draw only from the Rng streams of "
+                                   "the RunContext; keep no global state)",
+                                   what)};
+  };
+  if (!same_bits(first.result.recommendation, again.result.recommendation)) return differs("the recommendation");
+  if (!same_bits(first.result.believed, again.result.believed)) return differs("the believed value");
+  if (!same_bits(first.result.population, again.result.population)) return differs("the final population");
+  if (first.result.iterations != again.result.iterations || first.used != again.used) {
+    return differs("iterations or evaluations");
+  }
+  if (first.trace.evaluations != again.trace.evaluations ||
+      !same_bits(Eigen::Map<const Eigen::VectorXd>(first.trace.believed.data(),
+                                                   static_cast<Eigen::Index>(first.trace.believed.size())),
+                 Eigen::Map<const Eigen::VectorXd>(again.trace.believed.data(),
+                                                   static_cast<Eigen::Index>(again.trace.believed.size())))) {
+    return differs("the iteration reports");
+  }
+  return CheckResult{true, o.c.name, "determinism", "same seeds, bit-identical result and trace"};
+}
+
+/// failure: a problem failing half-way through ends the run (returned, or a
+/// typed error) without the optimizer evaluating on.
+CheckResult optimizer_failure(const OptimizerCase& o, const RunRecord& first) {
+  const std::string& name = o.c.name;
+  // Half-way through the first run: a deterministic optimizer gets there.
+  const std::int64_t fail_after = first.used / 2;
+  if (fail_after == 0) return CheckResult{true, name, "failure", "not applicable: the run used under 2 evaluations"};
+  RunRecord rec;
+  try {
+    rec = o.run(fail_after);
+  } catch (const EvaluationError& e) {
+    return CheckResult{true, name, "failure", fmt::format("run failed with a typed error: {}", e.what())};
+  }
+  if (!rec.failed) {
+    return CheckResult{false, name, "failure",
+                       fmt::format("the problem was set to fail after {} evaluations but the run never reached it "
+                                   "(used {})",
+                                   fail_after, rec.used)};
+  }
+  if (rec.calls_after_stop > kMaxCallsAfterStop) {
+    return CheckResult{false, name, "failure",
+                       fmt::format("called evaluate {} times after the problem failed (check the EvalStatus or "
+                                   "objective.stopped())",
+                                   rec.calls_after_stop)};
+  }
+  return CheckResult{true, name, "failure",
+                     fmt::format("returned after the problem failed at {} evaluations", rec.used)};
+}
+
 }  // namespace
+
+CheckResult guarded_check(const std::string& component, const std::string& check,
+                          const std::function<CheckResult()>& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    // A plugin failure, rethrown by the host as a typed error: a failed check.
+    return {false, component, check, e.what()};
+  } catch (const std::exception& e) {
+    return {false, component, check, fmt::format("untyped exception reached the host: {}", e.what())};
+  } catch (...) {
+    return {false, component, check, "unknown exception reached the host"};
+  }
+}
 
 void check_problem(const Registry& registry, const ComponentInfo& c, const nlohmann::json& params,
                    std::vector<CheckResult>& out) {
-  ProblemInfo info;
-  out.push_back(guarded_check(c.name, "create", [&] {
-    auto p = registry.create_problem(c.name, params);
-    info = p->info();
-    p.reset();
-    return CheckResult{true, c.name, "create", "created with the default parameters and destroyed"};
-  }));
+  ProblemCase p{registry, c, params, {}, {}, {}, {}};
+  out.push_back(guarded_check(c.name, "create", [&] { return problem_create(p); }));
   if (!out.back().passed) return;
-  out.push_back(guarded_check(c.name, "info", [&] {
-    const std::string e = check_info(info);
-    if (!e.empty()) return CheckResult{false, c.name, "info", e};
-    return CheckResult{true, c.name, "info",
-                       fmt::format("dimension {}, {}, {}{}", info.dimension, to_string(info.sense),
-                                   info.bounds ? "bounded" : (info.init_box ? "init box" : "unbounded, no init box"),
-                                   info.stochastic ? ", stochastic" : "")};
-  }));
+  out.push_back(guarded_check(c.name, "info", [&] { return problem_info(p); }));
   if (!out.back().passed) return;
 
-  const Eigen::MatrixXd x = candidates(info, kBatch);
-  Eigen::VectorXd first(kBatch), first_true(kBatch);
-  out.push_back(guarded_check(c.name, "evaluate", [&] {
-    auto p = registry.create_problem(c.name, params);
-    Rng rng(kProblemSeed);
-    p->evaluate(x, first, rng);
-    if (auto i = first_non_finite(first); i >= 0) {
-      return CheckResult{false, c.name, "evaluate",
-                         fmt::format("value {} of a batch of {} is {}", i, kBatch, first[i])};
-    }
-    if (info.has_true_value) {
-      p->evaluate_true(x, first_true);
-      if (auto i = first_non_finite(first_true); i >= 0) {
-        return CheckResult{false, c.name, "evaluate",
-                           fmt::format("noise-free value {} of a batch of {} is {}", i, kBatch, first_true[i])};
-      }
-      if (!info.stochastic && first != first_true) {
-        return CheckResult{false, c.name, "evaluate",
-                           "a deterministic problem's evaluate must equal its evaluate_true (noise comes from the "
-                           "noise stack)"};
-      }
-    }
-    return CheckResult{true, c.name, "evaluate", fmt::format("{} finite values", kBatch)};
-  }));
+  p.x = candidates(p.info, kBatch);
+  p.first.resize(kBatch);
+  p.first_true.resize(kBatch);
+  out.push_back(guarded_check(c.name, "evaluate", [&] { return problem_evaluate(p); }));
   if (!out.back().passed) return;
-
-  out.push_back(guarded_check(c.name, "batch", [&] {
-    if (info.stochastic) return CheckResult{true, c.name, "batch", "not applicable: stochastic problem"};
-    auto p = registry.create_problem(c.name, params);
-    Rng rng(kProblemSeed);
-    Eigen::VectorXd one(1);
-    for (Eigen::Index j = 0; j < kBatch; ++j) {
-      p->evaluate(x.col(j), one, rng);
-      if (one[0] != first[j]) {
-        return CheckResult{false, c.name, "batch",
-                           fmt::format("candidate {} alone gives {}, in the batch {}", j, one[0], first[j])};
-      }
-    }
-    return CheckResult{true, c.name, "batch", "a batch equals its candidates evaluated one by one"};
-  }));
-
-  out.push_back(guarded_check(c.name, "determinism", [&] {
-    auto p = registry.create_problem(c.name, params);
-    Rng rng(kProblemSeed);
-    Eigen::VectorXd again(kBatch);
-    p->evaluate(x, again, rng);
-    if (!same_bits(first, again)) {
-      return CheckResult{false, c.name, "determinism",
-                         "a fresh instance with the same seed gave different values (draw only from the Rng "
-                         "handed in; keep no global state)"};
-    }
-    if (info.has_true_value) {
-      p->evaluate_true(x, again);
-      if (!same_bits(first_true, again)) {
-        return CheckResult{false, c.name, "determinism", "evaluate_true gave different values on a fresh instance"};
-      }
-    }
-    return CheckResult{true, c.name, "determinism", "same seed, bit-identical values"};
-  }));
+  out.push_back(guarded_check(c.name, "batch", [&] { return problem_batch(p); }));
+  out.push_back(guarded_check(c.name, "determinism", [&] { return problem_determinism(p); }));
 }
 
 void check_noise(const Registry& registry, const ComponentInfo& c, const nlohmann::json& params,
@@ -326,6 +487,7 @@ void check_noise(const Registry& registry, const ComponentInfo& c, const nlohman
 
 void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlohmann::json& params,
                      std::int64_t budget, std::vector<CheckResult>& out) {
+  const OptimizerCase o{registry, c, params, budget};
   out.push_back(guarded_check(c.name, "create", [&] {
     registry.create_optimizer(c.name, params).reset();
     return CheckResult{true, c.name, "create", "created with the default parameters and destroyed"};
@@ -339,104 +501,14 @@ void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlo
 
   RunRecord first;
   out.push_back(guarded_check(c.name, "run", [&] {
-    first = run_on_reference(registry, c, params, budget, -1);
-    const auto& r = first.result;
-    auto fail = [&](std::string why) { return CheckResult{false, c.name, "run", std::move(why)}; };
-    if (first.failed) return fail(fmt::format("the objective failed: {}", first.failure));
-    if (r.recommendation.size() != kReferenceDimension) {
-      return fail(
-          fmt::format("recommendation must have {} coordinates, got {}", kReferenceDimension, r.recommendation.size()));
-    }
-    if (auto i = first_non_finite(r.recommendation); i >= 0) {
-      return fail(fmt::format("recommendation coordinate {} is {}", i, r.recommendation[i]));
-    }
-    if (r.population.cols() != r.population_believed.size() ||
-        (r.population.cols() > 0 && r.population.rows() != kReferenceDimension)) {
-      return fail(fmt::format("population is {}x{} with {} believed values", r.population.rows(), r.population.cols(),
-                              r.population_believed.size()));
-    }
-    const auto& t = first.trace;
-    if (t.iterations.empty()) return fail("no iteration was reported to the observer");
-    if (t.wrong_size) return fail("an iteration report's recommendation has the wrong size");
-    for (std::size_t i = 1; i < t.iterations.size(); ++i) {
-      if (t.iterations[i] <= t.iterations[i - 1]) return fail("iteration numbers must increase");
-      if (t.evaluations[i] < t.evaluations[i - 1]) return fail("reported evaluations must not decrease");
-    }
-    if (t.evaluations.back() > first.used) {
-      return fail(fmt::format("reported {} evaluations, the objective counted {}", t.evaluations.back(), first.used));
-    }
-    return CheckResult{true, c.name, "run",
-                       fmt::format("{} iterations, {} evaluations, f(recommendation) = {:.3g}", t.iterations.size(),
-                                   first.used, r.recommendation.squaredNorm())};
+    first = o.run(-1);
+    return judge_run(c.name, first);
   }));
   if (!out.back().passed) return;
-
-  out.push_back(first.outside == 0 ? CheckResult{true, c.name, "bounds", "every candidate inside the bounds"}
-                                   : CheckResult{false, c.name, "bounds",
-                                                 fmt::format("{} of {} candidates outside the problem's bounds",
-                                                             first.outside, first.evaluated)});
-  if (first.evaluated != first.used || first.used > budget) {
-    out.push_back({false, c.name, "budget",
-                   fmt::format("the problem evaluated {} candidates, the objective counted {} of {}", first.evaluated,
-                               first.used, budget)});
-  } else if (first.calls_after_stop > kMaxCallsAfterStop) {
-    out.push_back({false, c.name, "budget",
-                   fmt::format("called evaluate {} times after the objective stopped (check objective.stopped())",
-                               first.calls_after_stop)});
-  } else {
-    out.push_back({true, c.name, "budget", fmt::format("used {} of {} evaluations", first.used, budget)});
-  }
-
-  out.push_back(guarded_check(c.name, "determinism", [&] {
-    const RunRecord again = run_on_reference(registry, c, params, budget, -1);
-    auto differs = [&](const char* what) {
-      return CheckResult{false, c.name, "determinism",
-                         fmt::format("two runs with the same seeds differ in {} (draw only from the Rng streams of "
-                                     "the RunContext; keep no global state)",
-                                     what)};
-    };
-    if (!same_bits(first.result.recommendation, again.result.recommendation)) return differs("the recommendation");
-    if (!same_bits(first.result.believed, again.result.believed)) return differs("the believed value");
-    if (!same_bits(first.result.population, again.result.population)) return differs("the final population");
-    if (first.result.iterations != again.result.iterations || first.used != again.used) {
-      return differs("iterations or evaluations");
-    }
-    if (first.trace.evaluations != again.trace.evaluations ||
-        !same_bits(Eigen::Map<const Eigen::VectorXd>(first.trace.believed.data(),
-                                                     static_cast<Eigen::Index>(first.trace.believed.size())),
-                   Eigen::Map<const Eigen::VectorXd>(again.trace.believed.data(),
-                                                     static_cast<Eigen::Index>(again.trace.believed.size())))) {
-      return differs("the iteration reports");
-    }
-    return CheckResult{true, c.name, "determinism", "same seeds, bit-identical result and trace"};
-  }));
-
-  out.push_back(guarded_check(c.name, "failure", [&] {
-    // Half-way through the first run: a deterministic optimizer gets there.
-    const std::int64_t fail_after = first.used / 2;
-    if (fail_after == 0)
-      return CheckResult{true, c.name, "failure", "not applicable: the run used under 2 evaluations"};
-    RunRecord rec;
-    try {
-      rec = run_on_reference(registry, c, params, budget, fail_after);
-    } catch (const EvaluationError& e) {
-      return CheckResult{true, c.name, "failure", fmt::format("run failed with a typed error: {}", e.what())};
-    }
-    if (!rec.failed) {
-      return CheckResult{false, c.name, "failure",
-                         fmt::format("the problem was set to fail after {} evaluations but the run never reached it "
-                                     "(used {})",
-                                     fail_after, rec.used)};
-    }
-    if (rec.calls_after_stop > kMaxCallsAfterStop) {
-      return CheckResult{false, c.name, "failure",
-                         fmt::format("called evaluate {} times after the problem failed (check the EvalStatus or "
-                                     "objective.stopped())",
-                                     rec.calls_after_stop)};
-    }
-    return CheckResult{true, c.name, "failure",
-                       fmt::format("returned after the problem failed at {} evaluations", rec.used)};
-  }));
+  out.push_back(judge_bounds(c.name, first));
+  out.push_back(judge_budget(c.name, first, budget));
+  out.push_back(guarded_check(c.name, "determinism", [&] { return optimizer_determinism(o, first); }));
+  out.push_back(guarded_check(c.name, "failure", [&] { return optimizer_failure(o, first); }));
 }
 
 }  // namespace noisebench::cli

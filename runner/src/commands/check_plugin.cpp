@@ -111,20 +111,6 @@ CheckResult check_schema(const ComponentInfo& c) {
 
 }  // namespace
 
-CheckResult guarded_check(const std::string& component, const std::string& check,
-                          const std::function<CheckResult()>& body) {
-  try {
-    return body();
-  } catch (const Error& e) {
-    // A plugin failure, rethrown by the host as a typed error: a failed check.
-    return {false, component, check, e.what()};
-  } catch (const std::exception& e) {
-    return {false, component, check, fmt::format("untyped exception reached the host: {}", e.what())};
-  } catch (...) {
-    return {false, component, check, "unknown exception reached the host"};
-  }
-}
-
 std::vector<CheckResult> check_components(const Registry& registry, const CheckOptions& options) {
   std::vector<CheckResult> out;
   const auto comps = registry.components();
@@ -181,49 +167,34 @@ bool all_passed(const std::vector<CheckResult>& results) noexcept {
   return !results.empty() && std::all_of(results.begin(), results.end(), [](const auto& r) { return r.passed; });
 }
 
-void add_check_plugin_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::string library;
-    std::string component;
-    std::string params;
-    std::int64_t budget = 300;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("check-plugin", "check that a plugin library's components honour the plugin contract");
-  cmd->add_option("library", o->library, "the plugin library (.so) to check")->required();
-  cmd->add_option("--component", o->component, "check only this component");
-  cmd->add_option("--params", o->params, "parameters for the checked components, as a JSON object");
-  cmd->add_option("--budget", o->budget, "evaluation budget of each optimizer run (default 300)")
-      ->check(CLI::Range(static_cast<std::int64_t>(10), static_cast<std::int64_t>(1000000)));
-  cmd->callback([&g, o] {
-    CheckOptions options;
-    options.component = o->component;
-    options.budget = o->budget;
-    if (!o->params.empty()) {
-      const std::string shown = o->params.size() > 60 ? o->params.substr(0, 57) + "..." : o->params;
-      try {
-        options.params = parse_json_text(o->params, "check-plugin: --params");
-      } catch (const ConfigError&) {
-        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
-      }
-      if (!options.params.is_object()) {
-        throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
-      }
+int check_plugin_command(const CheckPluginOptions& o) {
+  CheckOptions options;
+  options.component = o.component;
+  options.budget = o.budget;
+  if (!o.params.empty()) {
+    const std::string shown = o.params.size() > 60 ? o.params.substr(0, 57) + "..." : o.params;
+    try {
+      options.params = parse_json_text(o.params, "check-plugin: --params");
+    } catch (const ConfigError&) {
+      throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
     }
-    // Only the library under test: the real loader, so a broken library fails
-    // here exactly as in a run (PluginLoadError / AbiMismatchError, exit 2).
-    Registry registry;
-    registry.load_library(o->library);
-    const auto results = check_components(registry, options);
-    std::size_t failed = 0;
-    for (const auto& r : results) {
-      std::cout << format_check(r) << "\n";
-      if (!r.passed) ++failed;
+    if (!options.params.is_object()) {
+      throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
     }
-    std::cout << fmt::format("{}: {} checks, {} passed, {} failed\n", o->library, results.size(),
-                             results.size() - failed, failed);
-    g.exit_code = all_passed(results) ? kExitOk : kExitRunsFailed;
-  });
+  }
+  // Only the library under test: the real loader, so a broken library fails
+  // here exactly as in a run (PluginLoadError / AbiMismatchError, exit 2).
+  Registry registry;
+  registry.load_library(o.library);
+  const auto results = check_components(registry, options);
+  std::size_t failed = 0;
+  for (const auto& r : results) {
+    std::cout << format_check(r) << "\n";
+    if (!r.passed) ++failed;
+  }
+  std::cout << fmt::format("{}: {} checks, {} passed, {} failed\n", o.library, results.size(), results.size() - failed,
+                           failed);
+  return all_passed(results) ? kExitOk : kExitRunsFailed;
 }
 
 }  // namespace noisebench::cli

@@ -73,4 +73,17 @@ std::string format_check(const CheckResult& result);
 /// True when every result passed (and there is at least one).
 bool all_passed(const std::vector<CheckResult>& results) noexcept;
 
+/// The options of `noisebench check-plugin`.
+struct CheckPluginOptions {
+  std::string library;    ///< the plugin library (.so) to check
+  std::string component;  ///< only this component (empty: every one)
+  std::string params;     ///< parameters as a JSON object (empty: the defaults)
+  std::int64_t budget = 300;
+};
+
+/// Loads the library alone, prints one line per check and a summary on
+/// stdout. Returns 0 when every check passed, 1 otherwise; a library that
+/// does not load is a PluginLoadError.
+int check_plugin_command(const CheckPluginOptions& options);
+
 }  // namespace noisebench::cli

@@ -1,12 +1,13 @@
-// The runner's subcommands. Each source file src/<command>.cpp defines one
-// add_*_command function; main.cpp calls them all. A command's callback sets
-// `Globals::exit_code`; configuration errors are thrown as ConfigError (or
+// What every subcommand of the noisebench command shares: the global
+// options, the exit codes, and the output-directory check of the commands
+// that write files. Each command is a function in its own header beside its
+// source (commands/<command>.hpp), taking the parsed options of that command
+// and returning the exit code; main.cpp only parses the command line into
+// those options. Configuration errors are thrown as ConfigError (or
 // PluginLoadError) and main turns them into a one-line message and exit 2.
 #pragma once
 
 #include <noisebench/loader.hpp>
-
-#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -25,23 +26,15 @@ inline constexpr int kExitInterrupted = 130;
 struct Globals {
   std::vector<std::string> plugin_dirs;
   bool quiet = false;
-  int exit_code = kExitOk;
   std::vector<std::string> argv;  ///< the command line, for the manifest
 
   /// Loads every plugin on the search path (--plugin-dir first).
   std::unique_ptr<Registry> registry() const;
 };
 
-void add_run_command(CLI::App& app, Globals& g);
-void add_merge_command(CLI::App& app, Globals& g);
-void add_validate_command(CLI::App& app, Globals& g);
-void add_list_command(CLI::App& app, Globals& g);
-void add_describe_command(CLI::App& app, Globals& g);
-void add_check_plugin_command(CLI::App& app, Globals& g);
-void add_report_command(CLI::App&, Globals&);
-void add_export_command(CLI::App&, Globals&);
-void add_bench_command(CLI::App& app, Globals& g);
-void add_replay_command(CLI::App& app, Globals& g);
-void add_evaluate_command(CLI::App& app, Globals& g);
+/// Checks an output directory a command writes files into (report, export):
+/// a directory (created if missing), writable, and without symbolic links
+/// inside it. ConfigError naming `command` and the path otherwise.
+void check_output_dir(const std::filesystem::path& dir, const std::string& command);
 
 }  // namespace noisebench::cli

@@ -11,6 +11,7 @@
 // Without --true the problem's evaluate() is called with an Rng seeded by
 // --seed (the noise of an intrinsically stochastic problem); with --true its
 // noise-free evaluate_true(). All points go in one batch, in file order.
+#include "commands/evaluate.hpp"
 #include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
@@ -81,78 +82,81 @@ std::vector<double> parse_point(const std::string& line, const std::string& wher
   return x;
 }
 
+/// --params: a JSON object.
+nlohmann::json parse_params(const std::string& text) {
+  nlohmann::json params;
+  try {
+    params = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(text)));
+  }
+  if (!params.is_object()) {
+    throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(params)));
+  }
+  return params;
+}
+
+/// Every point of the input, each checked, in file order.
+struct Points {
+  std::vector<double> coordinates;  ///< column after column
+  std::size_t count = 0;
+};
+
+Points read_points(const EvaluateOptions& o, int dimension) {
+  std::ifstream file;
+  const bool from_stdin = o.points == "-";
+  if (!from_stdin) {
+    file.open(o.points);
+    if (!file) throw ConfigError(fmt::format("evaluate: --points must name a readable file, got {}", o.points));
+  }
+  std::istream& in = from_stdin ? std::cin : file;
+  const std::string source = from_stdin ? "stdin" : o.points;
+  Points points;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    line = trim(line);
+    if (line.empty() || line.front() == '#') continue;
+    const std::string where = fmt::format("line {} of {}", number, source);
+    const std::vector<double> x = parse_point(line, where);
+    if (static_cast<int>(x.size()) != dimension) {
+      throw ConfigError(fmt::format("evaluate: {} must have {} coordinates ({}'s dimension), got {}", where, dimension,
+                                    o.component, x.size()));
+    }
+    points.coordinates.insert(points.coordinates.end(), x.begin(), x.end());
+    ++points.count;
+  }
+  if (points.count == 0) {
+    throw ConfigError(fmt::format("evaluate: {} must hold at least one point, got none", source));
+  }
+  return points;
+}
+
 }  // namespace
 
-void add_evaluate_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::string component;
-    std::string params = "{}";
-    std::string points = "-";
-    bool true_value = false;
-    std::uint64_t seed = 0;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("evaluate", "evaluate points with a problem component, one value per line");
-  cmd->add_option("component", o->component, "problem component (see noisebench list)")->required();
-  cmd->add_option("--params", o->params, "the component's parameters as a JSON object (default {})");
-  cmd->add_option("--points", o->points, "file of points, one per line (numbers or a JSON array); - for stdin");
-  cmd->add_flag("--true", o->true_value, "print the noise-free value (evaluate_true) instead of evaluate");
-  cmd->add_option("--seed", o->seed, "seed of the problem's Rng for evaluate (default 0)");
-  cmd->callback([&g, o] {
-    nlohmann::json params;
-    try {
-      params = nlohmann::json::parse(o->params);
-    } catch (const nlohmann::json::parse_error&) {
-      throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(o->params)));
-    }
-    if (!params.is_object()) {
-      throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(params)));
-    }
-    const auto reg = g.registry();
-    auto problem = reg->make_problem(o->component, params);
-    const ProblemInfo info = problem->info();
-    if (o->true_value && !info.has_true_value) {
-      throw ConfigError(
-          fmt::format("evaluate: --true needs a problem with a noise-free value, got {} (it has none)", o->component));
-    }
+int evaluate_command(const EvaluateOptions& o, const Globals& g) {
+  const nlohmann::json params = parse_params(o.params);
+  const auto reg = g.registry();
+  auto problem = reg->make_problem(o.component, params);
+  const ProblemInfo info = problem->info();
+  if (o.true_value && !info.has_true_value) {
+    throw ConfigError(
+        fmt::format("evaluate: --true needs a problem with a noise-free value, got {} (it has none)", o.component));
+  }
+  const Points points = read_points(o, info.dimension);
 
-    std::ifstream file;
-    const bool from_stdin = o->points == "-";
-    if (!from_stdin) {
-      file.open(o->points);
-      if (!file) throw ConfigError(fmt::format("evaluate: --points must name a readable file, got {}", o->points));
-    }
-    std::istream& in = from_stdin ? std::cin : file;
-    const std::string source = from_stdin ? "stdin" : o->points;
-    std::vector<double> all;
-    std::string line;
-    std::size_t count = 0;
-    for (std::size_t number = 1; std::getline(in, line); ++number) {
-      line = trim(line);
-      if (line.empty() || line.front() == '#') continue;
-      const std::string where = fmt::format("line {} of {}", number, source);
-      const std::vector<double> x = parse_point(line, where);
-      if (static_cast<int>(x.size()) != info.dimension) {
-        throw ConfigError(fmt::format("evaluate: {} must have {} coordinates ({}'s dimension), got {}", where,
-                                      info.dimension, o->component, x.size()));
-      }
-      all.insert(all.end(), x.begin(), x.end());
-      ++count;
-    }
-    if (count == 0) throw ConfigError(fmt::format("evaluate: {} must hold at least one point, got none", source));
-
-    const Eigen::Map<const Eigen::MatrixXd> batch(all.data(), info.dimension, static_cast<Eigen::Index>(count));
-    Eigen::VectorXd values(static_cast<Eigen::Index>(count));
-    if (o->true_value) {
-      problem->evaluate_true(batch, values);
-    } else {
-      Rng rng(o->seed);
-      problem->evaluate(batch, values, rng);
-    }
-    std::string out;
-    for (Eigen::Index i = 0; i < values.size(); ++i) out += fmt::format("{}\n", values[i]);
-    std::cout << out << std::flush;
-  });
+  const auto count = static_cast<Eigen::Index>(points.count);
+  const Eigen::Map<const Eigen::MatrixXd> batch(points.coordinates.data(), info.dimension, count);
+  Eigen::VectorXd values(count);
+  if (o.true_value) {
+    problem->evaluate_true(batch, values);
+  } else {
+    Rng rng(o.seed);
+    problem->evaluate(batch, values, rng);
+  }
+  std::string out;
+  for (Eigen::Index i = 0; i < values.size(); ++i) out += fmt::format("{}\n", values[i]);
+  std::cout << out << std::flush;
+  return kExitOk;
 }
 
 }  // namespace noisebench::cli

@@ -7,6 +7,7 @@
 // each kept run's trace copied. The lines are copied byte for byte. The
 // result is a store like any other: `run --resume` accepts it and runs what
 // is still missing.
+#include "commands/merge.hpp"
 #include "commands/commands.hpp"
 #include "execution/run_support.hpp"
 
@@ -71,7 +72,7 @@ struct Kept {
   std::size_t source;
 };
 
-void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, Globals& g) {
+void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
     throw ConfigError(fmt::format("merge: --out must be a directory, got a file: {}", out.string()));
@@ -252,18 +253,9 @@ void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, b
 
 }  // namespace
 
-void add_merge_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::vector<std::string> inputs;
-    std::string out;
-    bool skip_bad = false;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("merge", "merge results directories of one matrix (such as shards) into one");
-  cmd->add_option("dirs", o->inputs, "results directories to merge")->required();
-  cmd->add_option("-o,--out", o->out, "the merged results directory (must not hold results)")->required();
-  cmd->add_flag("--skip-bad", o->skip_bad, "merge stores with bad lines in runs.jsonl, leaving those lines out");
-  cmd->callback([&g, o] { merge_stores(o->inputs, o->out, o->skip_bad, g); });
+int merge_command(const MergeOptions& o, const Globals& g) {
+  merge_stores(o.inputs, o.out, o.skip_bad, g);
+  return kExitOk;
 }
 
 }  // namespace noisebench::cli

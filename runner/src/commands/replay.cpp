@@ -3,6 +3,7 @@
 // (for the robot task: the trajectory, sensor readings and wheel speeds per
 // step). The file lands in RESULTS/trajectories/, where `noisebench report`
 // draws it in the arena.
+#include "commands/replay.hpp"
 #include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
@@ -19,64 +20,45 @@ namespace fs = std::filesystem;
 
 namespace noisebench::cli {
 
-void add_replay_command(CLI::App& app, Globals& g) {
-  struct Options {
-    std::string results;
-    std::size_t cell = 0;
-    int run = 0;
-    std::vector<double> x;
-    std::uint64_t seed = 0;
-    std::string out;
-    bool skip_bad = false;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("replay", "re-play one evaluation of a run's recommendation and record it");
-  cmd->add_option("results", o->results, "results directory written by noisebench run")->required();
-  cmd->add_option("--cell", o->cell, "cell index (cells.json)")->required();
-  cmd->add_option("--run", o->run, "run index")->required();
-  cmd->add_option("--x", o->x, "replay this point instead of the run's recommendation")->delimiter(',');
-  cmd->add_option("--seed", o->seed, "seed of the replayed evaluation (default 0)");
-  cmd->add_option("-o,--out", o->out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)");
-  cmd->add_flag("--skip-bad", o->skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
-  cmd->callback([&g, o] {
-    const fs::path dir(o->results);
-    if (!fs::is_regular_file(dir / "cells.json")) {
-      throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
+int replay_command(const ReplayOptions& o, const Globals& g) {
+  const fs::path dir(o.results);
+  if (!fs::is_regular_file(dir / "cells.json")) {
+    throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
+  }
+  const auto doc = read_json_file(dir / "cells.json");
+  if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
+    throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", (dir / "cells.json").string()));
+  }
+  const auto& cells = doc.at("cells");
+  if (o.cell >= cells.size()) {
+    throw ConfigError(fmt::format("replay: --cell must be < {}, got {}", cells.size(), o.cell));
+  }
+  const auto& problem = cells.at(o.cell).at("problem");
+  std::vector<double> x = o.x;
+  if (x.empty()) {
+    for (const auto& r : ResultsStore::read_runs(dir, {o.skip_bad, nullptr})) {
+      if (r.cell == o.cell && r.run == o.run) x = r.recommendation;
     }
-    const auto doc = read_json_file(dir / "cells.json");
-    if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
-      throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", (dir / "cells.json").string()));
-    }
-    const auto& cells = doc.at("cells");
-    if (o->cell >= cells.size()) {
-      throw ConfigError(fmt::format("replay: --cell must be < {}, got {}", cells.size(), o->cell));
-    }
-    const auto& problem = cells.at(o->cell).at("problem");
-    std::vector<double> x = o->x;
     if (x.empty()) {
-      for (const auto& r : ResultsStore::read_runs(dir, {o->skip_bad, nullptr})) {
-        if (r.cell == o->cell && r.run == o->run) x = r.recommendation;
-      }
-      if (x.empty()) {
-        throw ConfigError(
-            fmt::format("replay: no recommendation recorded for cell {} run {} in {}", o->cell, o->run, dir.string()));
-      }
+      throw ConfigError(
+          fmt::format("replay: no recommendation recorded for cell {} run {} in {}", o.cell, o.run, dir.string()));
     }
-    const auto reg = g.registry();
-    auto p = reg->create_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
-    const ProblemInfo info = p->info();
-    if (static_cast<int>(x.size()) != info.dimension) {
-      throw ConfigError(fmt::format("replay: the point must have {} values, got {}", info.dimension, x.size()));
-    }
-    fs::path out = o->out;
-    if (out.empty()) {
-      out = dir / "trajectories" / fmt::format("c{:04d}_r{:04d}.trajectory.json", o->cell, o->run);
-      fs::create_directories(out.parent_path());
-    }
-    Rng rng(o->seed);
-    p->record(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())), rng, out.string());
-    if (!g.quiet) std::cout << fmt::format("wrote {}\n", out.string());
-  });
+  }
+  const auto reg = g.registry();
+  auto p = reg->create_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
+  const ProblemInfo info = p->info();
+  if (static_cast<int>(x.size()) != info.dimension) {
+    throw ConfigError(fmt::format("replay: the point must have {} values, got {}", info.dimension, x.size()));
+  }
+  fs::path out = o.out;
+  if (out.empty()) {
+    out = dir / "trajectories" / fmt::format("c{:04d}_r{:04d}.trajectory.json", o.cell, o.run);
+    fs::create_directories(out.parent_path());
+  }
+  Rng rng(o.seed);
+  p->record(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())), rng, out.string());
+  if (!g.quiet) std::cout << fmt::format("wrote {}\n", out.string());
+  return kExitOk;
 }
 
 }  // namespace noisebench::cli

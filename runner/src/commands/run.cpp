@@ -2,7 +2,9 @@
 // or of forked children (--isolate), appending each finished run to the
 // results store, and prints the summary table. Under an MPI launcher the same
 // command distributes the runs over the ranks (distributed.cpp).
+#include "commands/run.hpp"
 #include "commands/commands.hpp"
+#include "execution/distributed.hpp"
 #include "execution/executor.hpp"
 #include "execution/interrupt.hpp"
 #include "execution/progress.hpp"
@@ -14,14 +16,10 @@
 #include <noisebench/reports/report.hpp>
 #include <noisebench/reports/summary.hpp>
 #include <noisebench/results.hpp>
-#include <noisebench/version.hpp>
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-
 #include <chrono>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 
@@ -30,28 +28,9 @@ using nlohmann::json;
 
 namespace noisebench::cli {
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-namespace {
-
-std::string hostname() {
-  char buf[256] = {0};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
-}
-
-}  // namespace
-
 /// The single-process run: one driving thread hands runs to the executor,
 /// collects them and writes the store, so the store has a single writer.
-void run_single(const RunOptions& o, Globals& g) {
+int run_single(const RunOptions& o, const Globals& g) {
   const auto reg = g.registry();
   const Matrix m = Matrix::load(o.matrix, *reg, o.limits);
   const Shard shard = parse_shard(o.shard);
@@ -85,29 +64,11 @@ void run_single(const RunOptions& o, Globals& g) {
     }
   }
   progress.finish();
-  conclude(o, g, *reg, m, store, interrupted);
+  return conclude(o, g, *reg, m, store, interrupted);
 }
 
-json make_manifest(const Registry& reg, const Globals& g) {
-  json plugins = json::object();
-  for (const auto* c : reg.components()) {
-    plugins[c->name] = {{"kind", to_string(c->kind)},
-                        {"version", c->version},
-                        {"library", c->library.filename().string()},
-                        {"sdk_version", c->library_sdk_version}};
-  }
-  return {{"noisebench_version", kSdkVersion},
-          {"abi_version", kAbiVersion},
-          {"git_commit", NOISEBENCH_GIT_COMMIT},
-          {"build_type", NOISEBENCH_BUILD_TYPE},
-          {"host", hostname()},
-          {"start_time", utc_now()},
-          {"command", g.argv},
-          {"plugins", plugins}};
-}
-
-void conclude(const RunOptions& o, Globals& g, const Registry& registry, const Matrix& m, const ResultsStore& store,
-              bool interrupted) {
+int conclude(const RunOptions& o, const Globals& g, const Registry& registry, const Matrix& m,
+             const ResultsStore& store, bool interrupted) {
   const fs::path out = store.dir();
   if (!g.quiet) std::cerr << fmt::format("results in {}\n", out.string());
   // One pass over the store for the summary and the exit code. The records
@@ -133,50 +94,32 @@ void conclude(const RunOptions& o, Globals& g, const Registry& registry, const M
   if (interrupted) {
     std::cerr << fmt::format("interrupted: {} of {} runs recorded; continue with --resume\n", store.size(),
                              m.run_count());
-    g.exit_code = kExitInterrupted;
-    return;
+    return kExitInterrupted;
   }
-  if (any_failed) g.exit_code = kExitRunsFailed;
+  return any_failed ? kExitRunsFailed : kExitOk;
 }
 
-void add_run_command(CLI::App& app, Globals& g) {
-  auto o = std::make_shared<RunOptions>();
+bool built_with_mpi() noexcept {
 #if NOISEBENCH_HAVE_MPI
-  const char* description = "run a matrix and write its results (under mpirun or srun: distributed over the MPI ranks)";
+  return true;
 #else
-  const char* description = "run a matrix and write its results";
+  return false;
 #endif
-  auto* cmd = app.add_subcommand("run", description);
-  cmd->add_option("matrix", o->matrix, "matrix file (JSON)")->required();
-  cmd->add_option("-o,--out", o->out, "results directory (default: results/<matrix name>)");
-  cmd->add_flag("--resume", o->resume, "continue a results directory: run exactly the missing runs");
-  cmd->add_option("-j,--jobs", o->jobs,
-                  "parallel runs (default: all cores; under MPI, per rank: the cores shared "
-                  "among the node's ranks)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--shard", o->shard,
-                  "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
-                  "combine the stores with `noisebench merge`");
-  cmd->add_flag("--isolate", o->isolate, "run each run in its own process: a plugin that crashes fails only its run");
-  cmd->add_flag("--report", o->report, "write the report into OUT/report when the runs are done");
-  add_limit_options(*cmd, o->limits);
-  cmd->callback([&g, o] {
+}
+
+int run_command(const RunOptions& o, const Globals& g) {
 #if NOISEBENCH_HAVE_MPI
-    if (launched_by_mpi()) {
-      run_distributed(*o, g);
-      return;
-    }
+  if (launched_by_mpi()) return run_distributed(o, g);
 #else
-    if (launcher_world_size() > 1) {
-      throw ConfigError(
-          fmt::format("run: this noisebench was built without MPI, so under an MPI launcher each of "
-                      "the {} processes would run the whole matrix; rebuild with MPI "
-                      "(libopenmpi-dev), or split the work with --shard K/N",
-                      launcher_world_size()));
-    }
+  if (launcher_world_size() > 1) {
+    throw ConfigError(
+        fmt::format("run: this noisebench was built without MPI, so under an MPI launcher each of "
+                    "the {} processes would run the whole matrix; rebuild with MPI "
+                    "(libopenmpi-dev), or split the work with --shard K/N",
+                    launcher_world_size()));
+  }
 #endif
-    run_single(*o, g);
-  });
+  return run_single(o, g);
 }
 
 }  // namespace noisebench::cli

@@ -16,6 +16,8 @@
 // Only main threads call MPI (MPI_THREAD_FUNNELED); waits poll with short
 // sleeps instead of blocking calls, which many MPI libraries implement by
 // spinning a core that the runs need.
+#include "execution/distributed.hpp"
+#include "commands/run.hpp"
 #include "execution/executor.hpp"
 #include "execution/interrupt.hpp"
 #include "execution/run_support.hpp"
@@ -240,74 +242,89 @@ void work(const Matrix& m, Executor& executor) {
   }
 }
 
-}  // namespace
-
-void run_distributed(const RunOptions& o, Globals& g) {
-  MpiSession mpi;
-  if (mpi.size == 1) {
-    run_single(o, g);
-    return;
-  }
-  const bool root = mpi.rank == 0;
-
-  // Set-up on every rank; a user error anywhere ends every rank, and the
-  // lowest failing rank alone says why.
+/// What the set-up made on this rank: every rank loads the plugins and the
+/// matrix; rank 0 alone opens the store and plans the runs. A failure is
+/// kept for agree() rather than thrown, so that every rank learns of it.
+/// Filled in place: the store and the run list point into the matrix.
+struct Setup {
   std::unique_ptr<Registry> reg;
   std::optional<Matrix> m;
   std::unique_ptr<ResultsStore> store;
   std::vector<Task> todo;
   std::exception_ptr error;
+};
+
+void set_up(Setup& s, const RunOptions& o, const Globals& g, const MpiSession& mpi) {
   try {
-    reg = g.registry();
-    m.emplace(Matrix::load(o.matrix, *reg, o.limits));
+    s.reg = g.registry();
+    s.m.emplace(Matrix::load(o.matrix, *s.reg, o.limits));
     const Shard shard = parse_shard(o.shard);
-    if (root) {
-      auto manifest = make_manifest(*reg, g);
+    if (mpi.rank == 0) {
+      auto manifest = make_manifest(*s.reg, g);
       manifest["mpi_ranks"] = mpi.size;
       if (!o.shard.empty()) manifest["shard"] = o.shard;
-      store = open_store(o, *m, manifest);
-      todo = plan_runs(*m, *store, shard);
+      s.store = open_store(o, *s.m, manifest);
+      s.todo = plan_runs(*s.m, *s.store, shard);
     }
   } catch (...) {
-    error = std::current_exception();
+    s.error = std::current_exception();
   }
-  const std::uint64_t mine = m ? fingerprint(*m) : 0;
+}
+
+/// True when every rank set up and resolved the matrix as rank 0 did. Else
+/// the lowest failing rank throws why and the others return false: a user
+/// error anywhere ends every rank, with one message.
+bool agree(const Setup& s, const RunOptions& o, const MpiSession& mpi) {
+  const std::uint64_t mine = s.m ? fingerprint(*s.m) : 0;
   std::uint64_t theirs = mine;
   MPI_Bcast(&theirs, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-  const bool differs = !error && mine != theirs;
-  const int bad = (error || differs) ? mpi.rank : mpi.size;
+  const bool differs = !s.error && mine != theirs;
+  const int bad = (s.error || differs) ? mpi.rank : mpi.size;
   int first_bad = mpi.size;
   MPI_Allreduce(&bad, &first_bad, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  if (first_bad < mpi.size) {
-    if (mpi.rank != first_bad) {
-      g.exit_code = kExitUsage;
-      return;
+  if (first_bad == mpi.size) return true;
+  if (mpi.rank != first_bad) return false;
+  if (s.error) std::rethrow_exception(s.error);
+  throw ConfigError(
+      fmt::format("run: rank {} resolved {} differently from rank 0; every rank must see the same "
+                  "matrix and plugins",
+                  mpi.rank, o.matrix));
+}
+
+/// Rank 0: feeds its executor and the workers, then concludes as the
+/// single-process path does. Returns the exit code.
+int coordinate(const RunOptions& o, const Globals& g, Setup& s, const MpiSession& mpi, int jobs) {
+  bool interrupted = false;
+  {
+    const auto executor = make_executor(*s.m, *s.reg, jobs, o.isolate);
+    Progress progress(s.m->run_count(), s.store->size(), g.quiet);
+    {
+      const InterruptGuard guard(progress.tty());
+      Coordinator(s.todo, *s.store, *executor, progress, mpi.size).run();
+      interrupted = interrupt_count() > 0;
     }
-    if (error) std::rethrow_exception(error);
-    throw ConfigError(
-        fmt::format("run: rank {} resolved {} differently from rank 0; every rank must see the same "
-                    "matrix and plugins",
-                    mpi.rank, o.matrix));
+    progress.finish();
   }
+  return conclude(o, g, *s.reg, *s.m, *s.store, interrupted);
+}
+
+}  // namespace
+
+int run_distributed(const RunOptions& o, const Globals& g) {
+  MpiSession mpi;
+  if (mpi.size == 1) return run_single(o, g);
+  Setup s;
+  set_up(s, o, g, mpi);
+  if (!agree(s, o, mpi)) return kExitUsage;
 
   const int jobs = o.jobs > 0 ? o.jobs : default_jobs(mpi.node_size);
+  int code = kExitOk;
   try {
-    if (root) {
-      bool interrupted = false;
-      {
-        const auto executor = make_executor(*m, *reg, jobs, o.isolate);
-        Progress progress(m->run_count(), store->size(), g.quiet);
-        {
-          const InterruptGuard guard(progress.tty());
-          Coordinator(todo, *store, *executor, progress, mpi.size).run();
-          interrupted = interrupt_count() > 0;
-        }
-        progress.finish();
-      }
-      conclude(o, g, *reg, *m, *store, interrupted);
+    if (mpi.rank == 0) {
+      code = coordinate(o, g, s, mpi, jobs);
     } else {
-      const auto executor = make_executor(*m, *reg, jobs, o.isolate);
-      work(*m, *executor);
+      const auto executor = make_executor(*s.m, *s.reg, jobs, o.isolate);
+      work(*s.m, *executor);
     }
   } catch (const std::exception& e) {
     // The other ranks wait on this one: end them all.
@@ -315,9 +332,8 @@ void run_distributed(const RunOptions& o, Globals& g) {
     MPI_Abort(MPI_COMM_WORLD, 3);
   }
   // Every rank ends with rank 0's exit code, whichever the launcher reports.
-  int code = g.exit_code;
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  g.exit_code = code;
+  return code;
 }
 
 #endif  // NOISEBENCH_HAVE_MPI

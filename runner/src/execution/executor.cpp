@@ -1,6 +1,7 @@
 // The thread-pool executor, and the text form of a finished run shared by
 // the isolated executor's pipes and the MPI messages.
 #include "execution/executor.hpp"
+#include "execution/isolate.hpp"
 
 #include <fmt/format.h>
 
@@ -13,8 +14,6 @@
 #include <thread>
 
 namespace noisebench::cli {
-
-std::unique_ptr<Executor> make_isolated_executor(const Matrix& matrix, const Registry& registry, int jobs);
 
 namespace {
 

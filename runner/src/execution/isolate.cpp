@@ -11,6 +11,7 @@
 // runs no computing threads of its own in this mode, so the child starts
 // with no lock of ours held by a vanished thread. Under MPI the library may
 // run threads of its own; the child never calls MPI and leaves with _exit.
+#include "execution/isolate.hpp"
 #include "execution/executor.hpp"
 
 #include <fmt/format.h>

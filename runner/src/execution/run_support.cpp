@@ -1,18 +1,18 @@
-// Shards, the run list, default parallelism, recording a finished run.
+// Shards, the run list, the manifest, default parallelism, recording a finished run.
 #include "execution/run_support.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/version.hpp>
 
 #include <fmt/format.h>
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -27,6 +27,12 @@ bool parse_int(std::string_view s, int& v) {
   if (s.empty()) return false;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string hostname() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
 }
 
 }  // namespace
@@ -57,48 +63,11 @@ std::vector<Task> plan_runs(const Matrix& matrix, const ResultsStore& store, con
   return todo;
 }
 
-void add_limit_options(CLI::App& cmd, MatrixLimits& limits) {
-  cmd.add_option("--max-cells", limits.max_cells,
-                 fmt::format("largest number of cells the matrix may expand to (default {})", MatrixLimits{}.max_cells))
-      ->check(CLI::PositiveNumber);
-  cmd.add_option("--max-runs", limits.max_runs,
-                 fmt::format("largest number of runs (cells x runs) the matrix may expand to (default {})",
-                             MatrixLimits{}.max_runs))
-      ->check(CLI::PositiveNumber);
-}
-
 std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix,
                                          const nlohmann::json& manifest) {
   auto store = std::make_unique<ResultsStore>(output_dir(options, matrix), matrix, options.resume, manifest);
   for (const auto& n : store->notices()) std::cerr << "noisebench: " << n << "\n";
   return store;
-}
-
-void check_output_dir(const fs::path& dir, const std::string& command) {
-  // A link given as the output itself is the user's choice; links inside it are refused.
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw ConfigError(fmt::format("{}: --out must be a directory, got a file: {}", command, dir.string()));
-  }
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw ConfigError(
-        fmt::format("{}: cannot create the output directory {}: {}", command, dir.string(), ec.message()));
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    throw ConfigError(
-        fmt::format("{}: the output directory {} must be writable: {}", command, dir.string(), std::strerror(errno)));
-  }
-  std::size_t seen = 0;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (++seen > 100000) break;
-    if (it->is_symlink(ec)) {
-      throw ConfigError(
-          fmt::format("{}: {} is a symbolic link; noisebench does not write through links in an "
-                      "output directory: remove it or choose another --out",
-                      command, it->path().string()));
-    }
-  }
 }
 
 void test_hold(std::size_t recorded) {
@@ -121,6 +90,33 @@ void test_hold(std::size_t recorded) {
 
 fs::path output_dir(const RunOptions& options, const Matrix& matrix) {
   return options.out.empty() ? fs::path("results") / matrix.name : fs::path(options.out);
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json make_manifest(const Registry& reg, const Globals& g) {
+  nlohmann::json plugins = nlohmann::json::object();
+  for (const auto* c : reg.components()) {
+    plugins[c->name] = {{"kind", to_string(c->kind)},
+                        {"version", c->version},
+                        {"library", c->library.filename().string()},
+                        {"sdk_version", c->library_sdk_version}};
+  }
+  return {{"noisebench_version", kSdkVersion},
+          {"abi_version", kAbiVersion},
+          {"git_commit", NOISEBENCH_GIT_COMMIT},
+          {"build_type", NOISEBENCH_BUILD_TYPE},
+          {"host", hostname()},
+          {"start_time", utc_now()},
+          {"command", g.argv},
+          {"plugins", plugins}};
 }
 
 int default_jobs(int processes) {

@@ -1,9 +1,10 @@
-// Pieces of `noisebench run` shared by the single-process path (run.cpp)
-// and the MPI path (distributed.cpp): options, the list of runs to do,
-// recording a finished run, and the closing summary.
+// Pieces of `noisebench run` shared by the single-process path
+// (commands/run.cpp) and the MPI path (execution/distributed.cpp): the
+// store, the list of runs to do, the manifest, and recording a finished run.
 #pragma once
 
 #include "commands/commands.hpp"
+#include "commands/run.hpp"
 #include "execution/progress.hpp"
 
 #include <noisebench/execute.hpp>
@@ -20,29 +21,9 @@
 
 namespace noisebench::cli {
 
-/// The options of `noisebench run`.
-struct RunOptions {
-  std::string matrix;
-  std::string out;
-  std::string shard;  ///< "K/N" or empty
-  bool resume = false;
-  bool isolate = false;
-  bool report = false;
-  int jobs = 0;         ///< 0: every core (divided among the MPI ranks of a node)
-  MatrixLimits limits;  ///< --max-cells, --max-runs
-};
-
-/// Adds --max-cells and --max-runs to a command that reads a matrix.
-void add_limit_options(CLI::App& cmd, MatrixLimits& limits);
-
 /// Opens the store of a run and prints what reopening it did (bad lines moved aside).
 std::unique_ptr<ResultsStore> open_store(const RunOptions& options, const Matrix& matrix,
                                          const nlohmann::json& manifest);
-
-/// Checks an output directory a command writes files into (report, export):
-/// a directory (created if missing), writable, and without symbolic links
-/// inside it. ConfigError naming `command` and the path otherwise.
-void check_output_dir(const std::filesystem::path& dir, const std::string& command);
 
 /// A test hook: with NOISEBENCH_TEST_HOLD=N:FILE in the environment, the run
 /// stops once N runs are recorded in this process, creates FILE and waits
@@ -81,24 +62,5 @@ int default_jobs(int processes);
 
 /// Writes a finished run's trace, then its line (which makes it count).
 void record_output(ResultsStore& store, RunOutput& output, Progress& progress);
-
-/// After the runs: prints the summary table, writes the report (--report),
-/// says how an interrupted run can continue, and sets g.exit_code (130
-/// interrupted, 1 when any recorded run is not ok).
-void conclude(const RunOptions& options, Globals& g, const Registry& registry, const Matrix& matrix,
-              const ResultsStore& store, bool interrupted);
-
-/// `run` in this process only (threads, or children with --isolate).
-void run_single(const RunOptions& options, Globals& g);
-
-/// `run` under MPI (distributed.cpp). Only in builds with MPI.
-void run_distributed(const RunOptions& options, Globals& g);
-
-/// True when an MPI launcher (mpirun, srun) started this process.
-bool launched_by_mpi();
-
-/// The number of processes the launcher started (0: no launcher, -1: a
-/// launcher that does not say).
-int launcher_world_size();
 
 }  // namespace noisebench::cli
