@@ -9,3 +9,5 @@ endif()
 noisebench_add_test(runner_bench_test SOURCES bench_test.cpp)
 noisebench_add_test(runner_replay_test SOURCES replay_test.cpp)
 noisebench_add_test(runner_evaluate_test SOURCES evaluate_test.cpp)
+# The runner library's commands called in-process.
+noisebench_add_test(runner_commands_test SOURCES commands_test.cpp LIBRARIES noisebench::runner)
