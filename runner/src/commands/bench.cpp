@@ -193,14 +193,20 @@ void register_optimizer(const Registry& reg, const Matrix& m, const Cell& cell) 
 }
 
 /// Google Benchmark's command line: the program name, the arguments this
-/// command does not know, and --out. ConfigError on a flag it refuses.
-void initialise_benchmark(const BenchOptions& o, const Globals& g) {
+/// command does not know, and --out. Google Benchmark keeps pointers into
+/// it (the program name), so the caller keeps it until the benchmarks ran.
+std::vector<std::string> benchmark_arguments(const BenchOptions& o, const Globals& g) {
   std::vector<std::string> args{g.argv.empty() ? "noisebench" : g.argv[0]};
   for (const auto& extra : o.benchmark_args) args.push_back(extra);
   if (!o.out.empty()) {
     args.push_back("--benchmark_out=" + o.out);
     args.push_back("--benchmark_out_format=json");
   }
+  return args;
+}
+
+/// benchmark::Initialize on `args`. ConfigError on a flag it refuses.
+void initialise_benchmark(std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   int argc = static_cast<int>(argv.size());
@@ -256,7 +262,8 @@ void register_all(const Registry& reg, const Matrix& m, const std::vector<Eigen:
 int bench_command(const BenchOptions& o, const Globals& g) {
   const auto reg = g.registry();
   const Matrix m = Matrix::load(o.matrix, *reg);
-  initialise_benchmark(o, g);
+  std::vector<std::string> args = benchmark_arguments(o, g);
+  initialise_benchmark(args);
   for (auto b : o.batches) {
     if (b < 1) throw ConfigError(fmt::format("bench: --batch must be >= 1, got {}", b));
   }
