@@ -117,6 +117,9 @@ const SimConfig& checked(const SimConfig& config) {
   return config;
 }
 
+// Every wall index, for push_out_of_walls over all walls.
+constexpr std::array<std::uint8_t, Arena::kMaxWalls> kAllWalls{0, 1, 2, 3, 4, 5, 6, 7};
+
 // Attempts per robot before place_randomly gives up; with at most
 // kMaxPacking of the area covered a robot needs a handful on average.
 constexpr int kMaxPlacementAttempts = 100000;
@@ -467,40 +470,48 @@ void Simulator::drive(std::span<const WheelCommand> commands, Rng& rng) noexcept
 }
 
 void Simulator::move(Rng& rng, bool distances_known) noexcept {
+  for (Body& b : bodies_) drive_wheels(b, rng, distances_known);
+  const std::size_t stepped = move_free_bodies();
+  if (stepped == 0) return;
+  if (bodies_.size() == 1) {
+    substep_alone(bodies_[0]);
+  } else {
+    substep_together();
+  }
+}
+
+void Simulator::drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept {
   const double dt = config_.control_period / config_.substeps;
   const double slip = config_.slip;
-  const double near = config_.robot_radius + wall_slack_;
-  // Half a sub-step's turn per unit of wheel speed difference.
-  const double half_turn_rate = 0.5 * dt / config_.wheel_base;
-  const auto walls = arena_.walls();
-  const bool instant = config_.motor_model == MotorModel::instant;
-  for (Body& b : bodies_) {
-    // The wheels' mean speeds over the step, fractions of v_max.
-    double mean_left = b.command.left, mean_right = b.command.right;
-    if (!instant) {
-      mean_left = ramp_towards(b.motor.left, b.command.left, ramp_, inv_ramp_);
-      mean_right = ramp_towards(b.motor.right, b.command.right, ramp_, inv_ramp_);
-    }
-    double left = mean_left * config_.v_max;
-    double right = mean_right * config_.v_max;
-    double slip_left = 1.0, slip_right = 1.0;
-    if (slip > 0.0) {
-      slip_left = rng.uniform(1.0 - slip, 1.0 + slip);
-      slip_right = rng.uniform(1.0 - slip, 1.0 + slip);
-      left *= slip_left;
-      right *= slip_right;
-    }
-    b.actual = {mean_left * slip_left, mean_right * slip_right};
-    b.advance = 0.5 * (left + right) * dt;
-    const double half_angle = (right - left) * half_turn_rate;
-    b.half_turn = turn_vector(half_angle);
-    b.turn = rotate(b.half_turn, b.half_turn);
-    // Newton's step towards unit length for the heading, applied with the
-    // step's last rotation: rounding cannot drift the heading's length.
-    b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
-    if (!distances_known) wall_distances(b);
-    b.near_count = static_cast<std::uint8_t>(walls_within(b, near, b.near_walls.data()));
+  // The wheels' mean speeds over the step, fractions of v_max.
+  double mean_left = b.command.left, mean_right = b.command.right;
+  if (config_.motor_model != MotorModel::instant) {
+    mean_left = ramp_towards(b.motor.left, b.command.left, ramp_, inv_ramp_);
+    mean_right = ramp_towards(b.motor.right, b.command.right, ramp_, inv_ramp_);
   }
+  double left = mean_left * config_.v_max;
+  double right = mean_right * config_.v_max;
+  double slip_left = 1.0, slip_right = 1.0;
+  if (slip > 0.0) {
+    slip_left = rng.uniform(1.0 - slip, 1.0 + slip);
+    slip_right = rng.uniform(1.0 - slip, 1.0 + slip);
+    left *= slip_left;
+    right *= slip_right;
+  }
+  b.actual = {mean_left * slip_left, mean_right * slip_right};
+  b.advance = 0.5 * (left + right) * dt;
+  // Half a sub-step's turn per unit of wheel speed difference.
+  const double half_angle = (right - left) * (0.5 * dt / config_.wheel_base);
+  b.half_turn = turn_vector(half_angle);
+  b.turn = rotate(b.half_turn, b.half_turn);
+  // Newton's step towards unit length for the heading, applied with the
+  // step's last rotation: rounding cannot drift the heading's length.
+  b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
+  if (!distances_known) wall_distances(b);
+  b.near_count = static_cast<std::uint8_t>(walls_within(b, config_.robot_radius + wall_slack_, b.near_walls.data()));
+}
+
+std::size_t Simulator::move_free_bodies() noexcept {
   // A robot that no wall and no other robot can reach during this step moves
   // freely: its sub-steps need no collision checks, and their sum has a closed
   // form. With q the rotation by half a sub-step's turn (angle a) and n
@@ -535,112 +546,121 @@ void Simulator::move(Rng& rng, bool distances_known) noexcept {
     b.position += mid * (b.advance * u);
     b.heading = rotate(mid, qn) * b.unit_fix;
   }
-  // Sub-steps by the midpoint rule: sub-step k advances along the heading
-  // half-way through its turn, h q^(2k-1), each from the last by q^2.
-  if (n == 1 && stepped == 1) {
-    // Alone near a wall: each sub-step is followed by a push out of the walls
-    // it may touch (adjacent walls of the octagon meet at 135 degrees, so
-    // pushing out of one never pushes into another).
-    Body& b = bodies_[0];
-    const double r = config_.robot_radius;
-    Vec2 mid = rotate(b.heading, b.half_turn);
-    if (b.near_count == 1) {
-      // One wall: only the distance from it decides the pushes, so follow
-      // that one number (d <- max(r, d + advance along its normal)) and add
-      // the pushes to the position at the end.
-      const Wall& w = walls[b.near_walls[0]];
-      double d = b.wall_distance[b.near_walls[0]], pushed = 0.0;
-      Vec2 travel{};
-      for (int k = 0; k < config_.substeps; ++k) {
-        const Vec2 move = mid * b.advance;
-        travel += move;
-        d += dot(w.normal, move);
-        if (d < r) {
-          pushed += r - d;
-          d = r;
-        }
-        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
-      }
-      b.position += travel + w.normal * pushed;
-    } else {
-      for (int k = 0; k < config_.substeps; ++k) {
-        b.position += mid * b.advance;
-        for (std::size_t m = 0; m < b.near_count; ++m) {
-          const Wall& w = walls[b.near_walls[m]];
-          const double sd = w.signed_distance(b.position);
-          if (sd < r) b.position += w.normal * (r - sd);
-        }
-        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
-      }
-    }
-    b.heading = rotate(mid, b.half_turn) * b.unit_fix;
-  } else if (stepped > 0) {
-    for (Body& b : bodies_) b.mid = rotate(b.heading, b.half_turn);
-    bool all_walls = false;
+  return stepped;
+}
+
+// Sub-steps by the midpoint rule: sub-step k advances along the heading
+// half-way through its turn, h q^(2k-1), each from the last by q^2.
+
+void Simulator::substep_alone(Body& b) noexcept {
+  // Alone near a wall: each sub-step is followed by a push out of the walls
+  // it may touch (adjacent walls of the octagon meet at 135 degrees, so
+  // pushing out of one never pushes into another).
+  const double r = config_.robot_radius;
+  const auto walls = arena_.walls();
+  Vec2 mid = rotate(b.heading, b.half_turn);
+  if (b.near_count == 1) {
+    // One wall: only the distance from it decides the pushes, so follow
+    // that one number (d <- max(r, d + advance along its normal)) and add
+    // the pushes to the position at the end.
+    const Wall& w = walls[b.near_walls[0]];
+    double d = b.wall_distance[b.near_walls[0]], pushed = 0.0;
+    Vec2 travel{};
     for (int k = 0; k < config_.substeps; ++k) {
-      for (Body& b : bodies_) {
-        if (b.free) continue;
-        b.position += b.mid * b.advance;
-        if (k + 1 < config_.substeps) b.mid = rotate(b.mid, b.turn);
+      const Vec2 move = mid * b.advance;
+      travel += move;
+      d += dot(w.normal, move);
+      if (d < r) {
+        pushed += r - d;
+        d = r;
       }
-      all_walls = resolve(all_walls);
+      if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
     }
+    b.position += travel + w.normal * pushed;
+  } else {
+    for (int k = 0; k < config_.substeps; ++k) {
+      b.position += mid * b.advance;
+      push_out_of_walls(b, b.near_walls.data(), b.near_count);
+      if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
+    }
+  }
+  b.heading = rotate(mid, b.half_turn) * b.unit_fix;
+}
+
+void Simulator::substep_together() noexcept {
+  for (Body& b : bodies_) b.mid = rotate(b.heading, b.half_turn);
+  bool all_walls = false;
+  for (int k = 0; k < config_.substeps; ++k) {
     for (Body& b : bodies_) {
-      if (!b.free) b.heading = rotate(b.mid, b.half_turn) * b.unit_fix;
+      if (b.free) continue;
+      b.position += b.mid * b.advance;
+      if (k + 1 < config_.substeps) b.mid = rotate(b.mid, b.turn);
     }
+    all_walls = resolve(all_walls);
+  }
+  for (Body& b : bodies_) {
+    if (!b.free) b.heading = rotate(b.mid, b.half_turn) * b.unit_fix;
+  }
+}
+
+void Simulator::push_out_of_walls(Body& b, const std::uint8_t* which, std::size_t count) const noexcept {
+  const double r = config_.robot_radius;
+  const auto walls = arena_.walls();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Wall& w = walls[which[k]];
+    const double sd = w.signed_distance(b.position);
+    if (sd < r) b.position += w.normal * (r - sd);
   }
 }
 
 void Simulator::resolve_collisions() noexcept { resolve(true); }
 
 bool Simulator::resolve(bool all_walls) noexcept {
-  const double r = config_.robot_radius;
-  const double min_d = 2.0 * r;
-  // Overlaps below ~1e-10 r are rounding, not contact: do not iterate on them.
-  const double min_d2 = min_d * min_d * (1.0 - 1e-10);
   const std::size_t n = bodies_.size();
-  const auto walls = arena_.walls();
   if (n == 1 && !all_walls) {
     // Alone: only the walls, and only those near enough to be touched.
-    Body& b = bodies_[0];
-    for (std::size_t k = 0; k < b.near_count; ++k) {
-      const Wall& w = walls[b.near_walls[k]];
-      const double sd = w.signed_distance(b.position);
-      if (sd < r) b.position += w.normal * (r - sd);
-    }
+    push_out_of_walls(bodies_[0], bodies_[0].near_walls.data(), bodies_[0].near_count);
     return false;
   }
   for (int iteration = 0; iteration < kCollisionIterations; ++iteration) {
-    bool pushed = false;
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const Vec2 d = bodies_[j].position - bodies_[i].position;
-        const double d2 = dot(d, d);
-        if (d2 >= min_d2) continue;
-        const double dist = std::sqrt(d2);
-        const Vec2 u = dist > 0.0 ? d * (1.0 / dist) : Vec2{1.0, 0.0};
-        const Vec2 half = u * (0.5 * (min_d - dist));
-        bodies_[i].position -= half;
-        bodies_[j].position += half;
-        pushed = true;
-      }
-    }
+    const bool pushed = push_robots_apart();
     // A robot pushed by another may travel farther than its near-wall list
     // allows for: from the first push on, check every wall.
     all_walls = all_walls || pushed;
     // Adjacent walls of the octagon meet at 135 degrees: pushing out of one
     // never pushes into its neighbour, so one pass over the walls suffices.
     for (Body& b : bodies_) {
-      const std::size_t count = all_walls ? walls.size() : b.near_count;
-      for (std::size_t k = 0; k < count; ++k) {
-        const Wall& w = walls[all_walls ? k : b.near_walls[k]];
-        const double sd = w.signed_distance(b.position);
-        if (sd < r) b.position += w.normal * (r - sd);
+      if (all_walls) {
+        push_out_of_walls(b, kAllWalls.data(), arena_.walls().size());
+      } else {
+        push_out_of_walls(b, b.near_walls.data(), b.near_count);
       }
     }
     if (!pushed) break;
   }
   return all_walls;
+}
+
+bool Simulator::push_robots_apart() noexcept {
+  const double min_d = 2.0 * config_.robot_radius;
+  // Overlaps below ~1e-10 r are rounding, not contact: do not iterate on them.
+  const double min_d2 = min_d * min_d * (1.0 - 1e-10);
+  const std::size_t n = bodies_.size();
+  bool pushed = false;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vec2 d = bodies_[j].position - bodies_[i].position;
+      const double d2 = dot(d, d);
+      if (d2 >= min_d2) continue;
+      const double dist = std::sqrt(d2);
+      const Vec2 u = dist > 0.0 ? d * (1.0 / dist) : Vec2{1.0, 0.0};
+      const Vec2 half = u * (0.5 * (min_d - dist));
+      bodies_[i].position -= half;
+      bodies_[j].position += half;
+      pushed = true;
+    }
+  }
+  return pushed;
 }
 
 void Simulator::reset_fitness() noexcept {

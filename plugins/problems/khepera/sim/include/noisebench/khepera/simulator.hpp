@@ -276,9 +276,25 @@ class Simulator {
   std::size_t walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept;
   void sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
   // One control step with each body's command; distances_known: wall_distance
-  // is up to date for the current poses.
+  // is up to date for the current poses. The phases below, in this order.
   void move(Rng& rng, bool distances_known) noexcept;
+  // The motor model and slip: the body's speeds, advance and turn for this
+  // step, and the walls it may touch.
+  void drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept;
+  // Moves every body out of reach of walls and robots in one closed-form
+  // step; returns how many are not (they take the sub-step path).
+  std::size_t move_free_bodies() noexcept;
+  // The sub-steps of a lone robot near walls, and of robots that may touch.
+  void substep_alone(Body& b) noexcept;
+  void substep_together() noexcept;
+  // Collision resolution after a sub-step; all_walls: check every wall, not
+  // only each body's near ones. Returns whether all walls must be checked
+  // from now on.
   bool resolve(bool all_walls) noexcept;
+  // One pass of pushing overlapping robot pairs apart; true if any was.
+  bool push_robots_apart() noexcept;
+  // Pushes `b` out of the walls listed in `which` (indices into the arena's walls).
+  void push_out_of_walls(Body& b, const std::uint8_t* which, std::size_t count) const noexcept;
 
   SimConfig config_;
   Arena arena_;
