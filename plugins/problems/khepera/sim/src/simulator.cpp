@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace noisebench::khepera {
 
 namespace {
@@ -202,6 +206,10 @@ Simulator::Simulator(const SimConfig& config, std::size_t robots)
   wall_slack_ = 2.0 * config_.v_max * (1.0 + config_.slip) * config_.control_period + 1e-3;
   ramp_ = config_.wheel_acceleration * config_.control_period / config_.v_max;
   inv_ramp_ = 1.0 / ramp_;
+  dt_ = config_.control_period / config_.substeps;
+  // Half a sub-step's turn per unit of wheel speed difference.
+  half_turn_rate_ = 0.5 * dt_ / config_.wheel_base;
+  near_ = config_.robot_radius + wall_slack_;
   enki_raw0_ = config_.enki.m * (config_.enki.c - config_.enki.x0 * config_.enki.x0) / config_.enki.c;
   set_robot_count(robots);
 }
@@ -282,9 +290,15 @@ void Simulator::wall_distances(Body& b) const noexcept {
   for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) {
     b.wall_distance[w] = wall_nx_[w] * px + wall_ny_[w] * py - wall_offset_[w];
   }
+  // The nearest line, as a tree of pairwise minima (no NaN here: positions are finite).
+  const auto& d = b.wall_distance;
+  b.nearest_wall = std::min(std::min(std::min(d[0], d[1]), std::min(d[2], d[3])),
+                            std::min(std::min(d[4], d[5]), std::min(d[6], d[7])));
 }
 
 std::size_t Simulator::walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept {
+  // Most steps no wall is within the limit: one comparison.
+  if (!(b.nearest_wall < limit)) return 0;
   unsigned mask = 0;
   for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) mask |= static_cast<unsigned>(b.wall_distance[w] < limit) << w;
   std::size_t count = 0;
@@ -385,6 +399,24 @@ void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::
   for (std::size_t n = 0; n < wall_count; ++n) {
     const Wall& w = walls[seen_walls[n]];
     const double nx = w.normal.x, ny = w.normal.y, off = w.offset;
+#if defined(__SSE2__)
+    // The loop below in pairs of sensors (the compiler does not vectorise it
+    // itself): the same operations in the same order, so the same values.
+    const __m128d vnx = _mm_set1_pd(nx), vny = _mm_set1_pd(ny), voff = _mm_set1_pd(off);
+    const __m128d zero = _mm_setzero_pd(), none = _mm_set1_pd(kNoHit);
+    for (std::size_t s = 0; s < kSensorCount; s += 2) {
+      const __m128d sd =
+          _mm_sub_pd(_mm_add_pd(_mm_mul_pd(vnx, _mm_load_pd(&ox[s])), _mm_mul_pd(vny, _mm_load_pd(&oy[s]))), voff);
+      const __m128d towards =
+          _mm_sub_pd(zero, _mm_add_pd(_mm_mul_pd(vnx, _mm_load_pd(&dx[s])), _mm_mul_pd(vny, _mm_load_pd(&dy[s]))));
+      const __m128d q = _mm_div_pd(sd, towards);
+      const __m128d ahead = _mm_cmpgt_pd(towards, zero);
+      const __m128d hit = _mm_or_pd(_mm_and_pd(ahead, q), _mm_andnot_pd(ahead, none));
+      const __m128d t = _mm_andnot_pd(_mm_cmple_pd(sd, zero), hit);
+      // min(t, dist) returns dist unless t < dist, as std::min(dist, t).
+      _mm_store_pd(&dist[s], _mm_min_pd(t, _mm_load_pd(&dist[s])));
+    }
+#else
     for (std::size_t s = 0; s < kSensorCount; ++s) {
       const double sd = nx * ox[s] + ny * oy[s] - off;
       const double towards = -(nx * dx[s] + ny * dy[s]);
@@ -393,6 +425,7 @@ void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::
       const double t = sd <= 0.0 ? 0.0 : (towards > 0.0 ? sd / towards : kNoHit);
       dist[s] = std::min(dist[s], t);
     }
+#endif
   }
   if (self < bodies_.size()) {
     const double r = config_.robot_radius;
@@ -439,6 +472,10 @@ void Simulator::accumulate(Body& b, double left, double right) const noexcept {
 }
 
 void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcept {
+  if (bodies_.size() == 1) {
+    step_alone(*controllers[0], rng);
+    return;
+  }
   // Everyone senses the same instant before anyone moves.
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
@@ -462,6 +499,35 @@ void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcep
   }
 }
 
+void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
+  // step() for one robot (scenario 1, the most frequent), the same
+  // operations in the same order without the loops over other robots.
+  Body& b = bodies_[0];
+  wall_distances(b);
+  if (b.nearest_wall < reach_) {
+    sense(0, b, b.readings);
+    add_noise(b.readings, rng);
+  } else {
+    // Nothing in sight (sense() would find no wall within reach): zeros,
+    // which the linear model's multiplicative noise leaves at zero without a draw.
+    b.readings.fill(0.0);
+    if (config_.sensor_model != SensorModel::linear) add_noise(b.readings, rng);
+  }
+  const WheelCommand c = controller.act(b.readings);
+  b.command = {clamp_unit(c.left), clamp_unit(c.right)};
+  const bool instant = config_.motor_model == MotorModel::instant;
+  if (instant) accumulate(b, b.command.left, b.command.right);
+  ++steps_;
+  drive_wheels(b, rng, true);
+  b.free = b.near_count == 0;
+  if (b.free) {
+    advance_freely(b);
+  } else {
+    substep_alone(b);
+  }
+  if (!instant) accumulate(b, scored(b.actual.left), scored(b.actual.right));
+}
+
 void Simulator::drive(std::span<const WheelCommand> commands, Rng& rng) noexcept {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_[i].command = {clamp_unit(commands[i].left), clamp_unit(commands[i].right)};
@@ -481,7 +547,7 @@ void Simulator::move(Rng& rng, bool distances_known) noexcept {
 }
 
 void Simulator::drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept {
-  const double dt = config_.control_period / config_.substeps;
+  const double dt = dt_;
   const double slip = config_.slip;
   // The wheels' mean speeds over the step, fractions of v_max.
   double mean_left = b.command.left, mean_right = b.command.right;
@@ -500,15 +566,14 @@ void Simulator::drive_wheels(Body& b, Rng& rng, bool distances_known) const noex
   }
   b.actual = {mean_left * slip_left, mean_right * slip_right};
   b.advance = 0.5 * (left + right) * dt;
-  // Half a sub-step's turn per unit of wheel speed difference.
-  const double half_angle = (right - left) * (0.5 * dt / config_.wheel_base);
+  const double half_angle = (right - left) * half_turn_rate_;
   b.half_turn = turn_vector(half_angle);
   b.turn = rotate(b.half_turn, b.half_turn);
   // Newton's step towards unit length for the heading, applied with the
   // step's last rotation: rounding cannot drift the heading's length.
   b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
   if (!distances_known) wall_distances(b);
-  b.near_count = static_cast<std::uint8_t>(walls_within(b, config_.robot_radius + wall_slack_, b.near_walls.data()));
+  b.near_count = static_cast<std::uint8_t>(walls_within(b, near_, b.near_walls.data()));
 }
 
 std::size_t Simulator::move_free_bodies() noexcept {
@@ -530,23 +595,27 @@ std::size_t Simulator::move_free_bodies() noexcept {
       const Vec2 d = bodies_[j].position - b.position;
       b.free = j == i || dot(d, d) >= apart * apart;
     }
-    if (!b.free) {
+    if (b.free) {
+      advance_freely(b);
+    } else {
       ++stepped;
-      continue;
     }
-    const double cos_a = b.half_turn.x;
-    double u_prev = 1.0, u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
-    for (int k = 2; k < config_.substeps; ++k) {
-      const double next = 2.0 * cos_a * u - u_prev;
-      u_prev = u;
-      u = next;
-    }
-    const Vec2 qn = power(b.half_turn, config_.substeps);
-    const Vec2 mid = rotate(b.heading, qn);
-    b.position += mid * (b.advance * u);
-    b.heading = rotate(mid, qn) * b.unit_fix;
   }
   return stepped;
+}
+
+void Simulator::advance_freely(Body& b) const noexcept {
+  const double cos_a = b.half_turn.x;
+  double u_prev = 1.0, u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
+  for (int k = 2; k < config_.substeps; ++k) {
+    const double next = 2.0 * cos_a * u - u_prev;
+    u_prev = u;
+    u = next;
+  }
+  const Vec2 qn = power(b.half_turn, config_.substeps);
+  const Vec2 mid = rotate(b.heading, qn);
+  b.position += mid * (b.advance * u);
+  b.heading = rotate(mid, qn) * b.unit_fix;
 }
 
 // Sub-steps by the midpoint rule: sub-step k advances along the heading

@@ -259,6 +259,7 @@ class Simulator {
     bool free = false;  // out of every other body's and wall's reach this step
     // Signed distance of the centre from each wall's line, at the last sensing.
     std::array<double, Arena::kMaxWalls> wall_distance{};
+    double nearest_wall = 0.0;  // their minimum
     // Fitness accumulators.
     double sum_speed = 0.0, sum_turn = 0.0, sum_step_fitness = 0.0;
     SensorReadings sum_readings{};
@@ -278,12 +279,15 @@ class Simulator {
   // One control step with each body's command; distances_known: wall_distance
   // is up to date for the current poses. The phases below, in this order.
   void move(Rng& rng, bool distances_known) noexcept;
+  // step() for a lone robot.
+  void step_alone(Controller& controller, Rng& rng) noexcept;
   // The motor model and slip: the body's speeds, advance and turn for this
   // step, and the walls it may touch.
   void drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept;
   // Moves every body out of reach of walls and robots in one closed-form
-  // step; returns how many are not (they take the sub-step path).
+  // step (advance_freely); returns how many are not (they take the sub-step path).
   std::size_t move_free_bodies() noexcept;
+  void advance_freely(Body& b) const noexcept;
   // The sub-steps of a lone robot near walls, and of robots that may touch.
   void substep_alone(Body& b) noexcept;
   void substep_together() noexcept;
@@ -313,7 +317,10 @@ class Simulator {
   double enki_raw0_ = 1.0;   // raw(0) of the enki model
   double ramp_ = 1.0;        // most change of a motor speed in a step, fraction of v_max
   double inv_ramp_ = 1.0;
-  int steps_ = 0;  // since reset_fitness
+  double dt_ = 0.032;            // sub-step, s
+  double half_turn_rate_ = 0.0;  // half a sub-step's turn per m/s of wheel speed difference
+  double near_ = 0.0;            // robot_radius + wall_slack_: walls a step may touch
+  int steps_ = 0;                // since reset_fitness
   std::uint64_t episodes_ = 0;
 };
 
