@@ -300,7 +300,14 @@ std::size_t Simulator::walls_within(const Body& b, double limit, std::uint8_t* o
   // Most steps no wall is within the limit: one comparison.
   if (!(b.nearest_wall < limit)) return 0;
   unsigned mask = 0;
+#if defined(__SSE2__)
+  const __m128d l = _mm_set1_pd(limit);
+  for (std::size_t w = 0; w < Arena::kMaxWalls; w += 2) {
+    mask |= static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(_mm_loadu_pd(&b.wall_distance[w]), l))) << w;
+  }
+#else
   for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) mask |= static_cast<unsigned>(b.wall_distance[w] < limit) << w;
+#endif
   std::size_t count = 0;
   for (; mask != 0; mask &= mask - 1) out[count++] = static_cast<std::uint8_t>(std::countr_zero(mask));
   return count;
@@ -505,7 +512,14 @@ void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
   Body& b = bodies_[0];
   wall_distances(b);
   if (b.nearest_wall < reach_) {
-    sense(0, b, b.readings);
+    if (rays_per_sensor_ == 1) {
+      // sense() without other robots: the walls within reach, then the rays.
+      std::array<std::uint8_t, Arena::kMaxWalls> seen_walls;
+      const std::size_t wall_count = walls_within(b, reach_, seen_walls.data());
+      read_linear(b, seen_walls.data(), wall_count, 1, b.readings);
+    } else {
+      sense(0, b, b.readings);
+    }
     add_noise(b.readings, rng);
   } else {
     // Nothing in sight (sense() would find no wall within reach): zeros,
