@@ -620,13 +620,23 @@ std::size_t Simulator::move_free_bodies() noexcept {
 
 void Simulator::advance_freely(Body& b) const noexcept {
   const double cos_a = b.half_turn.x;
-  double u_prev = 1.0, u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
-  for (int k = 2; k < config_.substeps; ++k) {
-    const double next = 2.0 * cos_a * u - u_prev;
-    u_prev = u;
-    u = next;
+  double u;
+  Vec2 qn;
+  if (config_.substeps == 4) {
+    // The default, unrolled: the same operations as the loops below.
+    const double u2 = 2.0 * cos_a * (2.0 * cos_a) - 1.0;
+    u = 2.0 * cos_a * u2 - 2.0 * cos_a;
+    qn = rotate(b.turn, b.turn);  // b.turn = q^2, as power() computes it
+  } else {
+    double u_prev = 1.0;
+    u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
+    for (int k = 2; k < config_.substeps; ++k) {
+      const double next = 2.0 * cos_a * u - u_prev;
+      u_prev = u;
+      u = next;
+    }
+    qn = power(b.half_turn, config_.substeps);
   }
-  const Vec2 qn = power(b.half_turn, config_.substeps);
   const Vec2 mid = rotate(b.heading, qn);
   b.position += mid * (b.advance * u);
   b.heading = rotate(mid, qn) * b.unit_fix;
