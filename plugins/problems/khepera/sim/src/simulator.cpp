@@ -102,18 +102,42 @@ inline double scored(double v) noexcept { return std::clamp(v, -1.0, 1.0); }
 // Boost.Random's ziggurat normal distribution: one draw per deviate in
 // almost every case, several times cheaper than Rng::normal()'s polar method,
 // and stateless (no cached second deviate), so each reading's noise depends
-// only on the stream's position.
-struct Bits {
+// only on the stream's position. `first` is handed out before the stream's
+// next draws.
+struct Replay {
   using result_type = std::uint64_t;
   static constexpr result_type min() noexcept { return 0; }
   static constexpr result_type max() noexcept { return ~result_type{0}; }
-  result_type operator()() noexcept { return rng.next_u64(); }
+  result_type operator()() noexcept {
+    if (!used) {
+      used = true;
+      return first;
+    }
+    return rng.next_u64();
+  }
+  std::uint64_t first;
+  bool used;
   Rng& rng;
 };
 
 inline double standard_normal(Rng& rng) noexcept {
-  Bits bits{rng};
-  return boost::random::normal_distribution<double>()(bits);
+  // Boost's ziggurat accepts its first candidate in about 99% of the draws;
+  // that case is written out here with Boost's own arithmetic for a 64-bit
+  // generator (generate_int_float_pair<double, 8>: the low 8 bits pick the
+  // layer and the sign, bits 8..63 with bit 11 cleared make the uniform;
+  // then normal_distribution's `* sigma + mean` with sigma 1, mean 0). Any
+  // other case replays the same 64 bits to Boost itself, so every deviate
+  // and every draw of the stream are Boost's.
+  const std::uint64_t u = rng.next_u64();
+  const double* const table_x = boost::random::detail::normal_table<double>::table_x;
+  const int bucket = static_cast<int>(u & 0xff);
+  const double r = static_cast<double>((u & ~(std::uint64_t{1} << 11)) >> 8) * (1.0 / 72057594037927936.0);  // 2^56
+  const int sign = (bucket & 1) * 2 - 1;
+  const int i = bucket >> 1;
+  const double x = r * table_x[i];
+  if (x < table_x[i + 1]) return x * sign * 1.0 + 0.0;
+  Replay replay{u, false, rng};
+  return boost::random::normal_distribution<double>()(replay);
 }
 
 const SimConfig& checked(const SimConfig& config) {
