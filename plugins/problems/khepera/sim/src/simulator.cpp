@@ -121,13 +121,15 @@ struct Replay {
 };
 
 inline double standard_normal(Rng& rng) noexcept {
-  // Boost's ziggurat accepts its first candidate in about 99% of the draws;
+  // Boost's ziggurat accepts its first candidate in about 97% of the draws;
   // that case is written out here with Boost's own arithmetic for a 64-bit
   // generator (generate_int_float_pair<double, 8>: the low 8 bits pick the
   // layer and the sign, bits 8..63 with bit 11 cleared make the uniform;
   // then normal_distribution's `* sigma + mean` with sigma 1, mean 0). Any
   // other case replays the same 64 bits to Boost itself, so every deviate
-  // and every draw of the stream are Boost's.
+  // and every draw of the stream are Boost's (KheperaMotors.
+  // InstantModelIsBitIdenticalToEarlierReleases compares with the previous
+  // simulator, which calls Boost for every deviate).
   const std::uint64_t u = rng.next_u64();
   const double* const table_x = boost::random::detail::normal_table<double>::table_x;
   const int bucket = static_cast<int>(u & 0xff);
@@ -534,7 +536,13 @@ void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
   // step() for one robot (scenario 1, the most frequent), the same
   // operations in the same order without the loops over other robots.
   Body& b = bodies_[0];
-  wall_distances(b);
+  if (b.position == bound_at_ && wall_bound_ >= reach_) {
+    // Still at the pose the bound was made for, and no wall can be in reach:
+    // the culling below reads only nearest_wall, for which the bound will do.
+    b.nearest_wall = wall_bound_;
+  } else {
+    wall_distances(b);
+  }
   if (b.nearest_wall < reach_) {
     if (rays_per_sensor_ == 1) {
       // sense() without other robots: the walls within reach, then the rays.
@@ -559,9 +567,16 @@ void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
   drive_wheels(b, rng, true);
   b.free = b.near_count == 0;
   if (b.free) {
-    advance_freely(b);
+    // A lower bound on the nearest wall's distance after the step: the robot
+    // moved by |advance U| (a unit heading times it), with a margin far above
+    // rounding. While it stays beyond the sensors' reach, the next steps
+    // need not compute the wall distances.
+    const double moved = advance_freely(b);
+    wall_bound_ = b.nearest_wall - (moved * (1.0 + 1e-9) + 1e-12);
+    bound_at_ = b.position;
   } else {
     substep_alone(b);
+    wall_bound_ = -kNoHit;
   }
   if (!instant) accumulate(b, scored(b.actual.left), scored(b.actual.right));
 }
@@ -642,7 +657,7 @@ std::size_t Simulator::move_free_bodies() noexcept {
   return stepped;
 }
 
-void Simulator::advance_freely(Body& b) const noexcept {
+double Simulator::advance_freely(Body& b) const noexcept {
   const double cos_a = b.half_turn.x;
   double u;
   Vec2 qn;
@@ -664,6 +679,7 @@ void Simulator::advance_freely(Body& b) const noexcept {
   const Vec2 mid = rotate(b.heading, qn);
   b.position += mid * (b.advance * u);
   b.heading = rotate(mid, qn) * b.unit_fix;
+  return std::abs(b.advance * u);
 }
 
 // Sub-steps by the midpoint rule: sub-step k advances along the heading

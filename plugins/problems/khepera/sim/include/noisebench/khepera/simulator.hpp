@@ -287,7 +287,8 @@ class Simulator {
   // Moves every body out of reach of walls and robots in one closed-form
   // step (advance_freely); returns how many are not (they take the sub-step path).
   std::size_t move_free_bodies() noexcept;
-  void advance_freely(Body& b) const noexcept;
+  // Returns the distance moved (to rounding).
+  double advance_freely(Body& b) const noexcept;
   // The sub-steps of a lone robot near walls, and of robots that may touch.
   void substep_alone(Body& b) noexcept;
   void substep_together() noexcept;
@@ -320,7 +321,11 @@ class Simulator {
   double dt_ = 0.032;            // sub-step, s
   double half_turn_rate_ = 0.0;  // half a sub-step's turn per m/s of wheel speed difference
   double near_ = 0.0;            // robot_radius + wall_slack_: walls a step may touch
-  int steps_ = 0;                // since reset_fitness
+  // step_alone: a lower bound on the lone robot's nearest wall distance,
+  // valid while its position is still bound_at_.
+  double wall_bound_ = -kNoHit;
+  Vec2 bound_at_{-kNoHit, -kNoHit};
+  int steps_ = 0;  // since reset_fitness
   std::uint64_t episodes_ = 0;
 };
 
