@@ -5,7 +5,16 @@ if(NOT pagmo_FOUND)
   return()
 endif()
 
+# oneTBB, which pagmo2 itself links: pagmo2's batch evaluator checks its
+# input and output in a TBB parallel loop, and the plugin keeps that loop on
+# the calling thread (pagmo_optimizer.cpp, SerialTbb).
+find_package(TBB CONFIG QUIET)
+if(NOT TBB_FOUND)
+  message(STATUS "pagmo plugin: oneTBB's CMake package not found, skipped (install libtbb-dev)")
+  return()
+endif()
+
 noisebench_add_plugin(noisebench_pagmo
   SOURCES plugin.cpp pagmo_optimizer.cpp algorithms.cpp
-  LIBRARIES Pagmo::pagmo)
+  LIBRARIES Pagmo::pagmo TBB::tbb)
 target_include_directories(noisebench_pagmo PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -13,6 +13,7 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -100,7 +101,9 @@ struct Bridge {
       if (armed) throw Accepted{};
       return 0.0;
     }
-    if (stopped || objective->stopped()) stop(EvalResult{0, EvalStatus::budget_exhausted});
+    if (stopped) stop(EvalResult{0, EvalStatus::budget_exhausted});
+    // A spent or failed Objective evaluates nothing and says why: no
+    // separate stopped() call per evaluation.
     const EvalResult r = objective->evaluate(Eigen::Map<const Eigen::MatrixXd>(x.data(), dim, 1), f1);
     if (r.evaluated == 0) stop(r);
     take(x.data(), f1[0]);
@@ -146,6 +149,17 @@ struct Batch {
   Bridge* bridge = nullptr;
   vector_double operator()(const pagmo::problem&, const vector_double& dvs) const { return bridge->batch(dvs); }
   std::string get_name() const { return "noisebench batch"; }
+};
+
+// pagmo2's batch evaluator (pagmo::bfe) checks the decision and fitness
+// vectors of every batch in a TBB parallel loop. Left alone, that starts TBB
+// worker threads, which then spin on the cores the runs need (a run is
+// single-threaded by design). While one of these lives, TBB runs every
+// parallel loop on the calling thread: the same checks, the same results.
+// A TBB limit is process-wide and the smallest live one wins, so concurrent
+// runs in other threads only ever ask for the same.
+struct SerialTbb {
+  tbb::global_control limit{tbb::global_control::max_allowed_parallelism, 1};
 };
 
 // pagmo_throw decorates messages with the function, file and line; keep the
@@ -288,6 +302,7 @@ OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
   b.used0 = objective.used();
 
   OptimizerResult out;
+  const SerialTbb serial;
   std::optional<pagmo::population> pop;
   const unsigned population_seed = pagmo_seed(ctx.init);
   std::int64_t evolves = 0;
