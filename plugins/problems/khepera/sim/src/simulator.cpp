@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace noisebench::khepera {
 
 namespace {
@@ -98,24 +102,53 @@ inline double scored(double v) noexcept { return std::clamp(v, -1.0, 1.0); }
 // Boost.Random's ziggurat normal distribution: one draw per deviate in
 // almost every case, several times cheaper than Rng::normal()'s polar method,
 // and stateless (no cached second deviate), so each reading's noise depends
-// only on the stream's position.
-struct Bits {
+// only on the stream's position. `first` is handed out before the stream's
+// next draws.
+struct Replay {
   using result_type = std::uint64_t;
   static constexpr result_type min() noexcept { return 0; }
   static constexpr result_type max() noexcept { return ~result_type{0}; }
-  result_type operator()() noexcept { return rng.next_u64(); }
+  result_type operator()() noexcept {
+    if (!used) {
+      used = true;
+      return first;
+    }
+    return rng.next_u64();
+  }
+  std::uint64_t first;
+  bool used;
   Rng& rng;
 };
 
 inline double standard_normal(Rng& rng) noexcept {
-  Bits bits{rng};
-  return boost::random::normal_distribution<double>()(bits);
+  // Boost's ziggurat accepts its first candidate in about 97% of the draws;
+  // that case is written out here with Boost's own arithmetic for a 64-bit
+  // generator (generate_int_float_pair<double, 8>: the low 8 bits pick the
+  // layer and the sign, bits 8..63 with bit 11 cleared make the uniform;
+  // then normal_distribution's `* sigma + mean` with sigma 1, mean 0). Any
+  // other case replays the same 64 bits to Boost itself, so every deviate
+  // and every draw of the stream are Boost's (KheperaMotors.
+  // InstantModelIsBitIdenticalToEarlierReleases compares with the previous
+  // simulator, which calls Boost for every deviate).
+  const std::uint64_t u = rng.next_u64();
+  const double* const table_x = boost::random::detail::normal_table<double>::table_x;
+  const int bucket = static_cast<int>(u & 0xff);
+  const double r = static_cast<double>((u & ~(std::uint64_t{1} << 11)) >> 8) * (1.0 / 72057594037927936.0);  // 2^56
+  const int sign = (bucket & 1) * 2 - 1;
+  const int i = bucket >> 1;
+  const double x = r * table_x[i];
+  if (x < table_x[i + 1]) return x * sign * 1.0 + 0.0;
+  Replay replay{u, false, rng};
+  return boost::random::normal_distribution<double>()(replay);
 }
 
 const SimConfig& checked(const SimConfig& config) {
   Simulator::validate(config);
   return config;
 }
+
+// Every wall index, for push_out_of_walls over all walls.
+constexpr std::array<std::uint8_t, Arena::kMaxWalls> kAllWalls{0, 1, 2, 3, 4, 5, 6, 7};
 
 // Attempts per robot before place_randomly gives up; with at most
 // kMaxPacking of the area covered a robot needs a handful on average.
@@ -199,6 +232,10 @@ Simulator::Simulator(const SimConfig& config, std::size_t robots)
   wall_slack_ = 2.0 * config_.v_max * (1.0 + config_.slip) * config_.control_period + 1e-3;
   ramp_ = config_.wheel_acceleration * config_.control_period / config_.v_max;
   inv_ramp_ = 1.0 / ramp_;
+  dt_ = config_.control_period / config_.substeps;
+  // Half a sub-step's turn per unit of wheel speed difference.
+  half_turn_rate_ = 0.5 * dt_ / config_.wheel_base;
+  near_ = config_.robot_radius + wall_slack_;
   enki_raw0_ = config_.enki.m * (config_.enki.c - config_.enki.x0 * config_.enki.x0) / config_.enki.c;
   set_robot_count(robots);
 }
@@ -279,11 +316,24 @@ void Simulator::wall_distances(Body& b) const noexcept {
   for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) {
     b.wall_distance[w] = wall_nx_[w] * px + wall_ny_[w] * py - wall_offset_[w];
   }
+  // The nearest line, as a tree of pairwise minima (no NaN here: positions are finite).
+  const auto& d = b.wall_distance;
+  b.nearest_wall = std::min(std::min(std::min(d[0], d[1]), std::min(d[2], d[3])),
+                            std::min(std::min(d[4], d[5]), std::min(d[6], d[7])));
 }
 
 std::size_t Simulator::walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept {
+  // Most steps no wall is within the limit: one comparison.
+  if (!(b.nearest_wall < limit)) return 0;
   unsigned mask = 0;
+#if defined(__SSE2__)
+  const __m128d l = _mm_set1_pd(limit);
+  for (std::size_t w = 0; w < Arena::kMaxWalls; w += 2) {
+    mask |= static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(_mm_loadu_pd(&b.wall_distance[w]), l))) << w;
+  }
+#else
   for (std::size_t w = 0; w < Arena::kMaxWalls; ++w) mask |= static_cast<unsigned>(b.wall_distance[w] < limit) << w;
+#endif
   std::size_t count = 0;
   for (; mask != 0; mask &= mask - 1) out[count++] = static_cast<std::uint8_t>(std::countr_zero(mask));
   return count;
@@ -382,6 +432,24 @@ void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::
   for (std::size_t n = 0; n < wall_count; ++n) {
     const Wall& w = walls[seen_walls[n]];
     const double nx = w.normal.x, ny = w.normal.y, off = w.offset;
+#if defined(__SSE2__)
+    // The loop below in pairs of sensors (the compiler does not vectorise it
+    // itself): the same operations in the same order, so the same values.
+    const __m128d vnx = _mm_set1_pd(nx), vny = _mm_set1_pd(ny), voff = _mm_set1_pd(off);
+    const __m128d zero = _mm_setzero_pd(), none = _mm_set1_pd(kNoHit);
+    for (std::size_t s = 0; s < kSensorCount; s += 2) {
+      const __m128d sd =
+          _mm_sub_pd(_mm_add_pd(_mm_mul_pd(vnx, _mm_load_pd(&ox[s])), _mm_mul_pd(vny, _mm_load_pd(&oy[s]))), voff);
+      const __m128d towards =
+          _mm_sub_pd(zero, _mm_add_pd(_mm_mul_pd(vnx, _mm_load_pd(&dx[s])), _mm_mul_pd(vny, _mm_load_pd(&dy[s]))));
+      const __m128d q = _mm_div_pd(sd, towards);
+      const __m128d ahead = _mm_cmpgt_pd(towards, zero);
+      const __m128d hit = _mm_or_pd(_mm_and_pd(ahead, q), _mm_andnot_pd(ahead, none));
+      const __m128d t = _mm_andnot_pd(_mm_cmple_pd(sd, zero), hit);
+      // min(t, dist) returns dist unless t < dist, as std::min(dist, t).
+      _mm_store_pd(&dist[s], _mm_min_pd(t, _mm_load_pd(&dist[s])));
+    }
+#else
     for (std::size_t s = 0; s < kSensorCount; ++s) {
       const double sd = nx * ox[s] + ny * oy[s] - off;
       const double towards = -(nx * dx[s] + ny * dy[s]);
@@ -390,6 +458,7 @@ void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::
       const double t = sd <= 0.0 ? 0.0 : (towards > 0.0 ? sd / towards : kNoHit);
       dist[s] = std::min(dist[s], t);
     }
+#endif
   }
   if (self < bodies_.size()) {
     const double r = config_.robot_radius;
@@ -436,6 +505,10 @@ void Simulator::accumulate(Body& b, double left, double right) const noexcept {
 }
 
 void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcept {
+  if (bodies_.size() == 1) {
+    step_alone(*controllers[0], rng);
+    return;
+  }
   // Everyone senses the same instant before anyone moves.
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
@@ -459,6 +532,55 @@ void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcep
   }
 }
 
+void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
+  // step() for one robot (scenario 1, the most frequent), the same
+  // operations in the same order without the loops over other robots.
+  Body& b = bodies_[0];
+  if (b.position == bound_at_ && wall_bound_ >= reach_) {
+    // Still at the pose the bound was made for, and no wall can be in reach:
+    // the culling below reads only nearest_wall, for which the bound will do.
+    b.nearest_wall = wall_bound_;
+  } else {
+    wall_distances(b);
+  }
+  if (b.nearest_wall < reach_) {
+    if (rays_per_sensor_ == 1) {
+      // sense() without other robots: the walls within reach, then the rays.
+      std::array<std::uint8_t, Arena::kMaxWalls> seen_walls;
+      const std::size_t wall_count = walls_within(b, reach_, seen_walls.data());
+      read_linear(b, seen_walls.data(), wall_count, 1, b.readings);
+    } else {
+      sense(0, b, b.readings);
+    }
+    add_noise(b.readings, rng);
+  } else {
+    // Nothing in sight (sense() would find no wall within reach): zeros,
+    // which the linear model's multiplicative noise leaves at zero without a draw.
+    b.readings.fill(0.0);
+    if (config_.sensor_model != SensorModel::linear) add_noise(b.readings, rng);
+  }
+  const WheelCommand c = controller.act(b.readings);
+  b.command = {clamp_unit(c.left), clamp_unit(c.right)};
+  const bool instant = config_.motor_model == MotorModel::instant;
+  if (instant) accumulate(b, b.command.left, b.command.right);
+  ++steps_;
+  drive_wheels(b, rng, true);
+  b.free = b.near_count == 0;
+  if (b.free) {
+    // A lower bound on the nearest wall's distance after the step: the robot
+    // moved by |advance U| (a unit heading times it), with a margin far above
+    // rounding. While it stays beyond the sensors' reach, the next steps
+    // need not compute the wall distances.
+    const double moved = advance_freely(b);
+    wall_bound_ = b.nearest_wall - (moved * (1.0 + 1e-9) + 1e-12);
+    bound_at_ = b.position;
+  } else {
+    substep_alone(b);
+    wall_bound_ = -kNoHit;
+  }
+  if (!instant) accumulate(b, scored(b.actual.left), scored(b.actual.right));
+}
+
 void Simulator::drive(std::span<const WheelCommand> commands, Rng& rng) noexcept {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_[i].command = {clamp_unit(commands[i].left), clamp_unit(commands[i].right)};
@@ -467,40 +589,47 @@ void Simulator::drive(std::span<const WheelCommand> commands, Rng& rng) noexcept
 }
 
 void Simulator::move(Rng& rng, bool distances_known) noexcept {
-  const double dt = config_.control_period / config_.substeps;
-  const double slip = config_.slip;
-  const double near = config_.robot_radius + wall_slack_;
-  // Half a sub-step's turn per unit of wheel speed difference.
-  const double half_turn_rate = 0.5 * dt / config_.wheel_base;
-  const auto walls = arena_.walls();
-  const bool instant = config_.motor_model == MotorModel::instant;
-  for (Body& b : bodies_) {
-    // The wheels' mean speeds over the step, fractions of v_max.
-    double mean_left = b.command.left, mean_right = b.command.right;
-    if (!instant) {
-      mean_left = ramp_towards(b.motor.left, b.command.left, ramp_, inv_ramp_);
-      mean_right = ramp_towards(b.motor.right, b.command.right, ramp_, inv_ramp_);
-    }
-    double left = mean_left * config_.v_max;
-    double right = mean_right * config_.v_max;
-    double slip_left = 1.0, slip_right = 1.0;
-    if (slip > 0.0) {
-      slip_left = rng.uniform(1.0 - slip, 1.0 + slip);
-      slip_right = rng.uniform(1.0 - slip, 1.0 + slip);
-      left *= slip_left;
-      right *= slip_right;
-    }
-    b.actual = {mean_left * slip_left, mean_right * slip_right};
-    b.advance = 0.5 * (left + right) * dt;
-    const double half_angle = (right - left) * half_turn_rate;
-    b.half_turn = turn_vector(half_angle);
-    b.turn = rotate(b.half_turn, b.half_turn);
-    // Newton's step towards unit length for the heading, applied with the
-    // step's last rotation: rounding cannot drift the heading's length.
-    b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
-    if (!distances_known) wall_distances(b);
-    b.near_count = static_cast<std::uint8_t>(walls_within(b, near, b.near_walls.data()));
+  for (Body& b : bodies_) drive_wheels(b, rng, distances_known);
+  const std::size_t stepped = move_free_bodies();
+  if (stepped == 0) return;
+  if (bodies_.size() == 1) {
+    substep_alone(bodies_[0]);
+  } else {
+    substep_together();
   }
+}
+
+void Simulator::drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept {
+  const double dt = dt_;
+  const double slip = config_.slip;
+  // The wheels' mean speeds over the step, fractions of v_max.
+  double mean_left = b.command.left, mean_right = b.command.right;
+  if (config_.motor_model != MotorModel::instant) {
+    mean_left = ramp_towards(b.motor.left, b.command.left, ramp_, inv_ramp_);
+    mean_right = ramp_towards(b.motor.right, b.command.right, ramp_, inv_ramp_);
+  }
+  double left = mean_left * config_.v_max;
+  double right = mean_right * config_.v_max;
+  double slip_left = 1.0, slip_right = 1.0;
+  if (slip > 0.0) {
+    slip_left = rng.uniform(1.0 - slip, 1.0 + slip);
+    slip_right = rng.uniform(1.0 - slip, 1.0 + slip);
+    left *= slip_left;
+    right *= slip_right;
+  }
+  b.actual = {mean_left * slip_left, mean_right * slip_right};
+  b.advance = 0.5 * (left + right) * dt;
+  const double half_angle = (right - left) * half_turn_rate_;
+  b.half_turn = turn_vector(half_angle);
+  b.turn = rotate(b.half_turn, b.half_turn);
+  // Newton's step towards unit length for the heading, applied with the
+  // step's last rotation: rounding cannot drift the heading's length.
+  b.unit_fix = 0.5 * (3.0 - dot(b.heading, b.heading));
+  if (!distances_known) wall_distances(b);
+  b.near_count = static_cast<std::uint8_t>(walls_within(b, near_, b.near_walls.data()));
+}
+
+std::size_t Simulator::move_free_bodies() noexcept {
   // A robot that no wall and no other robot can reach during this step moves
   // freely: its sub-steps need no collision checks, and their sum has a closed
   // form. With q the rotation by half a sub-step's turn (angle a) and n
@@ -519,128 +648,152 @@ void Simulator::move(Rng& rng, bool distances_known) noexcept {
       const Vec2 d = bodies_[j].position - b.position;
       b.free = j == i || dot(d, d) >= apart * apart;
     }
-    if (!b.free) {
+    if (b.free) {
+      advance_freely(b);
+    } else {
       ++stepped;
-      continue;
     }
-    const double cos_a = b.half_turn.x;
-    double u_prev = 1.0, u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
+  }
+  return stepped;
+}
+
+double Simulator::advance_freely(Body& b) const noexcept {
+  const double cos_a = b.half_turn.x;
+  double u;
+  Vec2 qn;
+  if (config_.substeps == 4) {
+    // The default, unrolled: the same operations as the loops below.
+    const double u2 = 2.0 * cos_a * (2.0 * cos_a) - 1.0;
+    u = 2.0 * cos_a * u2 - 2.0 * cos_a;
+    qn = rotate(b.turn, b.turn);  // b.turn = q^2, as power() computes it
+  } else {
+    double u_prev = 1.0;
+    u = config_.substeps == 1 ? 1.0 : 2.0 * cos_a;  // U_0, U_1
     for (int k = 2; k < config_.substeps; ++k) {
       const double next = 2.0 * cos_a * u - u_prev;
       u_prev = u;
       u = next;
     }
-    const Vec2 qn = power(b.half_turn, config_.substeps);
-    const Vec2 mid = rotate(b.heading, qn);
-    b.position += mid * (b.advance * u);
-    b.heading = rotate(mid, qn) * b.unit_fix;
+    qn = power(b.half_turn, config_.substeps);
   }
-  // Sub-steps by the midpoint rule: sub-step k advances along the heading
-  // half-way through its turn, h q^(2k-1), each from the last by q^2.
-  if (n == 1 && stepped == 1) {
-    // Alone near a wall: each sub-step is followed by a push out of the walls
-    // it may touch (adjacent walls of the octagon meet at 135 degrees, so
-    // pushing out of one never pushes into another).
-    Body& b = bodies_[0];
-    const double r = config_.robot_radius;
-    Vec2 mid = rotate(b.heading, b.half_turn);
-    if (b.near_count == 1) {
-      // One wall: only the distance from it decides the pushes, so follow
-      // that one number (d <- max(r, d + advance along its normal)) and add
-      // the pushes to the position at the end.
-      const Wall& w = walls[b.near_walls[0]];
-      double d = b.wall_distance[b.near_walls[0]], pushed = 0.0;
-      Vec2 travel{};
-      for (int k = 0; k < config_.substeps; ++k) {
-        const Vec2 move = mid * b.advance;
-        travel += move;
-        d += dot(w.normal, move);
-        if (d < r) {
-          pushed += r - d;
-          d = r;
-        }
-        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
-      }
-      b.position += travel + w.normal * pushed;
-    } else {
-      for (int k = 0; k < config_.substeps; ++k) {
-        b.position += mid * b.advance;
-        for (std::size_t m = 0; m < b.near_count; ++m) {
-          const Wall& w = walls[b.near_walls[m]];
-          const double sd = w.signed_distance(b.position);
-          if (sd < r) b.position += w.normal * (r - sd);
-        }
-        if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
-      }
-    }
-    b.heading = rotate(mid, b.half_turn) * b.unit_fix;
-  } else if (stepped > 0) {
-    for (Body& b : bodies_) b.mid = rotate(b.heading, b.half_turn);
-    bool all_walls = false;
+  const Vec2 mid = rotate(b.heading, qn);
+  b.position += mid * (b.advance * u);
+  b.heading = rotate(mid, qn) * b.unit_fix;
+  return std::abs(b.advance * u);
+}
+
+// Sub-steps by the midpoint rule: sub-step k advances along the heading
+// half-way through its turn, h q^(2k-1), each from the last by q^2.
+
+void Simulator::substep_alone(Body& b) noexcept {
+  // Alone near a wall: each sub-step is followed by a push out of the walls
+  // it may touch (adjacent walls of the octagon meet at 135 degrees, so
+  // pushing out of one never pushes into another).
+  const double r = config_.robot_radius;
+  const auto walls = arena_.walls();
+  Vec2 mid = rotate(b.heading, b.half_turn);
+  if (b.near_count == 1) {
+    // One wall: only the distance from it decides the pushes, so follow
+    // that one number (d <- max(r, d + advance along its normal)) and add
+    // the pushes to the position at the end.
+    const Wall& w = walls[b.near_walls[0]];
+    double d = b.wall_distance[b.near_walls[0]], pushed = 0.0;
+    Vec2 travel{};
     for (int k = 0; k < config_.substeps; ++k) {
-      for (Body& b : bodies_) {
-        if (b.free) continue;
-        b.position += b.mid * b.advance;
-        if (k + 1 < config_.substeps) b.mid = rotate(b.mid, b.turn);
+      const Vec2 move = mid * b.advance;
+      travel += move;
+      d += dot(w.normal, move);
+      if (d < r) {
+        pushed += r - d;
+        d = r;
       }
-      all_walls = resolve(all_walls);
+      if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
     }
+    b.position += travel + w.normal * pushed;
+  } else {
+    for (int k = 0; k < config_.substeps; ++k) {
+      b.position += mid * b.advance;
+      push_out_of_walls(b, b.near_walls.data(), b.near_count);
+      if (k + 1 < config_.substeps) mid = rotate(mid, b.turn);
+    }
+  }
+  b.heading = rotate(mid, b.half_turn) * b.unit_fix;
+}
+
+void Simulator::substep_together() noexcept {
+  for (Body& b : bodies_) b.mid = rotate(b.heading, b.half_turn);
+  bool all_walls = false;
+  for (int k = 0; k < config_.substeps; ++k) {
     for (Body& b : bodies_) {
-      if (!b.free) b.heading = rotate(b.mid, b.half_turn) * b.unit_fix;
+      if (b.free) continue;
+      b.position += b.mid * b.advance;
+      if (k + 1 < config_.substeps) b.mid = rotate(b.mid, b.turn);
     }
+    all_walls = resolve(all_walls);
+  }
+  for (Body& b : bodies_) {
+    if (!b.free) b.heading = rotate(b.mid, b.half_turn) * b.unit_fix;
+  }
+}
+
+void Simulator::push_out_of_walls(Body& b, const std::uint8_t* which, std::size_t count) const noexcept {
+  const double r = config_.robot_radius;
+  const auto walls = arena_.walls();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Wall& w = walls[which[k]];
+    const double sd = w.signed_distance(b.position);
+    if (sd < r) b.position += w.normal * (r - sd);
   }
 }
 
 void Simulator::resolve_collisions() noexcept { resolve(true); }
 
 bool Simulator::resolve(bool all_walls) noexcept {
-  const double r = config_.robot_radius;
-  const double min_d = 2.0 * r;
-  // Overlaps below ~1e-10 r are rounding, not contact: do not iterate on them.
-  const double min_d2 = min_d * min_d * (1.0 - 1e-10);
   const std::size_t n = bodies_.size();
-  const auto walls = arena_.walls();
   if (n == 1 && !all_walls) {
     // Alone: only the walls, and only those near enough to be touched.
-    Body& b = bodies_[0];
-    for (std::size_t k = 0; k < b.near_count; ++k) {
-      const Wall& w = walls[b.near_walls[k]];
-      const double sd = w.signed_distance(b.position);
-      if (sd < r) b.position += w.normal * (r - sd);
-    }
+    push_out_of_walls(bodies_[0], bodies_[0].near_walls.data(), bodies_[0].near_count);
     return false;
   }
   for (int iteration = 0; iteration < kCollisionIterations; ++iteration) {
-    bool pushed = false;
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const Vec2 d = bodies_[j].position - bodies_[i].position;
-        const double d2 = dot(d, d);
-        if (d2 >= min_d2) continue;
-        const double dist = std::sqrt(d2);
-        const Vec2 u = dist > 0.0 ? d * (1.0 / dist) : Vec2{1.0, 0.0};
-        const Vec2 half = u * (0.5 * (min_d - dist));
-        bodies_[i].position -= half;
-        bodies_[j].position += half;
-        pushed = true;
-      }
-    }
+    const bool pushed = push_robots_apart();
     // A robot pushed by another may travel farther than its near-wall list
     // allows for: from the first push on, check every wall.
     all_walls = all_walls || pushed;
     // Adjacent walls of the octagon meet at 135 degrees: pushing out of one
     // never pushes into its neighbour, so one pass over the walls suffices.
     for (Body& b : bodies_) {
-      const std::size_t count = all_walls ? walls.size() : b.near_count;
-      for (std::size_t k = 0; k < count; ++k) {
-        const Wall& w = walls[all_walls ? k : b.near_walls[k]];
-        const double sd = w.signed_distance(b.position);
-        if (sd < r) b.position += w.normal * (r - sd);
+      if (all_walls) {
+        push_out_of_walls(b, kAllWalls.data(), arena_.walls().size());
+      } else {
+        push_out_of_walls(b, b.near_walls.data(), b.near_count);
       }
     }
     if (!pushed) break;
   }
   return all_walls;
+}
+
+bool Simulator::push_robots_apart() noexcept {
+  const double min_d = 2.0 * config_.robot_radius;
+  // Overlaps below ~1e-10 r are rounding, not contact: do not iterate on them.
+  const double min_d2 = min_d * min_d * (1.0 - 1e-10);
+  const std::size_t n = bodies_.size();
+  bool pushed = false;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vec2 d = bodies_[j].position - bodies_[i].position;
+      const double d2 = dot(d, d);
+      if (d2 >= min_d2) continue;
+      const double dist = std::sqrt(d2);
+      const Vec2 u = dist > 0.0 ? d * (1.0 / dist) : Vec2{1.0, 0.0};
+      const Vec2 half = u * (0.5 * (min_d - dist));
+      bodies_[i].position -= half;
+      bodies_[j].position += half;
+      pushed = true;
+    }
+  }
+  return pushed;
 }
 
 void Simulator::reset_fitness() noexcept {

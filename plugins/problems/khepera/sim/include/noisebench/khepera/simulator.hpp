@@ -259,6 +259,7 @@ class Simulator {
     bool free = false;  // out of every other body's and wall's reach this step
     // Signed distance of the centre from each wall's line, at the last sensing.
     std::array<double, Arena::kMaxWalls> wall_distance{};
+    double nearest_wall = 0.0;  // their minimum
     // Fitness accumulators.
     double sum_speed = 0.0, sum_turn = 0.0, sum_step_fitness = 0.0;
     SensorReadings sum_readings{};
@@ -276,9 +277,29 @@ class Simulator {
   std::size_t walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept;
   void sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
   // One control step with each body's command; distances_known: wall_distance
-  // is up to date for the current poses.
+  // is up to date for the current poses. The phases below, in this order.
   void move(Rng& rng, bool distances_known) noexcept;
+  // step() for a lone robot.
+  void step_alone(Controller& controller, Rng& rng) noexcept;
+  // The motor model and slip: the body's speeds, advance and turn for this
+  // step, and the walls it may touch.
+  void drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept;
+  // Moves every body out of reach of walls and robots in one closed-form
+  // step (advance_freely); returns how many are not (they take the sub-step path).
+  std::size_t move_free_bodies() noexcept;
+  // Returns the distance moved (to rounding).
+  double advance_freely(Body& b) const noexcept;
+  // The sub-steps of a lone robot near walls, and of robots that may touch.
+  void substep_alone(Body& b) noexcept;
+  void substep_together() noexcept;
+  // Collision resolution after a sub-step; all_walls: check every wall, not
+  // only each body's near ones. Returns whether all walls must be checked
+  // from now on.
   bool resolve(bool all_walls) noexcept;
+  // One pass of pushing overlapping robot pairs apart; true if any was.
+  bool push_robots_apart() noexcept;
+  // Pushes `b` out of the walls listed in `which` (indices into the arena's walls).
+  void push_out_of_walls(Body& b, const std::uint8_t* which, std::size_t count) const noexcept;
 
   SimConfig config_;
   Arena arena_;
@@ -297,6 +318,13 @@ class Simulator {
   double enki_raw0_ = 1.0;   // raw(0) of the enki model
   double ramp_ = 1.0;        // most change of a motor speed in a step, fraction of v_max
   double inv_ramp_ = 1.0;
+  double dt_ = 0.032;            // sub-step, s
+  double half_turn_rate_ = 0.0;  // half a sub-step's turn per m/s of wheel speed difference
+  double near_ = 0.0;            // robot_radius + wall_slack_: walls a step may touch
+  // step_alone: a lower bound on the lone robot's nearest wall distance,
+  // valid while its position is still bound_at_.
+  double wall_bound_ = -kNoHit;
+  Vec2 bound_at_{-kNoHit, -kNoHit};
   int steps_ = 0;  // since reset_fitness
   std::uint64_t episodes_ = 0;
 };
