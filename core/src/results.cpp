@@ -20,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <variant>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -79,8 +80,8 @@ std::string excerpt(std::string_view text) {
 
 const char* const kStatuses[] = {"ok", "failed", "crashed"};
 
-std::optional<std::string> check_record(const json& j, const StoreLayout& layout) {
-  if (!j.is_object()) return fmt::format("a record must be a JSON object, got {}", show_value(j));
+/// The whole numbers of a record: present when required, integers >= 0, in range.
+std::optional<std::string> check_counts(const json& j) {
   const auto natural = [&](const char* key, bool required) -> std::optional<std::string> {
     if (!j.contains(key)) {
       if (required) return fmt::format("{} must be given", key);
@@ -108,6 +109,11 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
       return fmt::format("{} must be < 2^63, got {}", key, show_value(j.at(key)));
     }
   }
+  return std::nullopt;
+}
+
+/// The strings, the status and the numbers of a record.
+std::optional<std::string> check_fields(const json& j) {
   for (const char* key : {"problem", "noise", "optimizer", "status", "assessment", "trace", "error"}) {
     if (j.contains(key) && !j.at(key).is_string())
       return fmt::format("{} must be a string, got {}", key, show_value(j.at(key)));
@@ -140,6 +146,11 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
       return fmt::format("trace must be a path inside the store, got {}", show_value(j.at("trace")));
     }
   }
+  return std::nullopt;
+}
+
+/// A well-typed record against the store's layout: its cell, run, labels and seed.
+std::optional<std::string> check_place(const json& j, const StoreLayout& layout) {
   const auto cell = j.at("cell").get<std::uint64_t>();
   const auto run = j.at("run").get<std::uint64_t>();
   if (layout.cells && cell >= *layout.cells) {
@@ -148,25 +159,177 @@ std::optional<std::string> check_record(const json& j, const StoreLayout& layout
   if (layout.runs && run >= static_cast<std::uint64_t>(*layout.runs)) {
     return fmt::format("run must be < {} (the matrix's runs per cell), got {}", *layout.runs, run);
   }
-  if (cell < layout.labels.size()) {
-    const auto& l = layout.labels[cell];
-    for (const auto& [key, want] : {std::pair<const char*, const std::string&>{"problem", l.problem},
-                                    {"noise", l.noise},
-                                    {"optimizer", l.optimizer}}) {
-      if (!want.empty() && j.contains(key) && j.at(key).get<std::string>() != want) {
-        return fmt::format("{} must be {} (cell {}'s label), got {}", key, show_value(json(want)), cell,
-                           show_value(j.at(key)));
-      }
+  if (cell >= layout.labels.size()) return std::nullopt;
+  const auto& l = layout.labels[cell];
+  for (const auto& [key, want] : {std::pair<const char*, const std::string&>{"problem", l.problem},
+                                  {"noise", l.noise},
+                                  {"optimizer", l.optimizer}}) {
+    if (!want.empty() && j.contains(key) && j.at(key).get<std::string>() != want) {
+      return fmt::format("{} must be {} (cell {}'s label), got {}", key, show_value(json(want)), cell,
+                         show_value(j.at(key)));
     }
-    if (layout.seed && !l.key.empty() && j.contains("seed")) {
-      const std::uint64_t want = run_seed(*layout.seed, l.key, run);
-      if (j.at("seed").get<std::uint64_t>() != want) {
-        return fmt::format("seed must be {} (the seed of cell {} run {} of this matrix), got {}", want, cell, run,
-                           show_value(j.at("seed")));
-      }
+  }
+  if (layout.seed && !l.key.empty() && j.contains("seed")) {
+    const std::uint64_t want = run_seed(*layout.seed, l.key, run);
+    if (j.at("seed").get<std::uint64_t>() != want) {
+      return fmt::format("seed must be {} (the seed of cell {} run {} of this matrix), got {}", want, cell, run,
+                         show_value(j.at("seed")));
     }
   }
   return std::nullopt;
+}
+
+std::optional<std::string> check_record(const json& j, const StoreLayout& layout) {
+  if (!j.is_object()) return fmt::format("a record must be a JSON object, got {}", show_value(j));
+  if (auto e = check_counts(j)) return e;
+  if (auto e = check_fields(j)) return e;
+  return check_place(j, layout);
+}
+
+/// A line of runs.jsonl parsed and checked on its own: the record, or why it is refused.
+std::variant<json, std::string> parse_line(std::string_view line, const StoreLayout& layout) {
+  if (line.find_first_not_of(" \t\r") == std::string_view::npos) return std::string("an empty line");
+  if (json_depth_exceeded(line, 16) != std::string::npos) {
+    return std::string("a record must nest at most 16 levels deep");
+  }
+  json j;
+  try {
+    j = json::parse(line);
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    return fmt::format("not valid JSON ({}): {}", what, excerpt(line));
+  }
+  if (auto reason = check_record(j, layout)) return *reason;
+  return j;
+}
+
+/// Calls `f(number, line)` for each complete line of `text` (1-based numbers,
+/// without the newline); returns the number of the incomplete last line, or 0.
+template <class F>
+std::size_t for_each_line(std::string_view text, F&& f) {
+  std::size_t start = 0, number = 0;
+  while (start < text.size()) {
+    ++number;
+    const std::size_t nl = text.find('\n', start);
+    if (nl == std::string_view::npos) return number;
+    f(number, text.substr(start, nl - start));
+    start = nl + 1;
+  }
+  return 0;
+}
+
+/// The records of runs.jsonl as they are read: each (cell, run) kept once,
+/// identical copies noted, conflicting records refused both.
+class LineChecker {
+ public:
+  LineChecker(StoreContents& c, const StoreLayout& layout) : c_(c), layout_(layout) {}
+
+  void check(std::size_t number, std::string_view line) {
+    auto parsed = parse_line(line, layout_);
+    if (auto* reason = std::get_if<std::string>(&parsed)) {
+      c_.bad.push_back({number, std::move(*reason), std::string(line)});
+      return;
+    }
+    const json& j = std::get<json>(parsed);
+    const std::pair key{j.at("cell").get<std::uint64_t>(), j.at("run").get<std::uint64_t>()};
+    json canonical = j;
+    for (const auto& f : timing_fields()) canonical.erase(f);
+    const std::uint64_t digest = std::hash<std::string>{}(canonical.dump());
+    auto it = seen_.find(key);
+    if (it == seen_.end()) {
+      seen_.emplace(key, Kept{digest, number, records_.size()});
+      records_.push_back(RunRecord::from_json(j));
+      lines_.push_back(number);
+    } else {
+      again(it->second, key, digest, number, line);
+    }
+  }
+
+  /// Fills in the text of refused first records, orders the bad lines and the runs.
+  void finish(std::string_view text) {
+    if (!c_.bad.empty()) {
+      std::vector<std::string_view> all;
+      for_each_line(text, [&](std::size_t, std::string_view line) { all.push_back(line); });
+      for (auto& b : c_.bad) {
+        if (b.text.empty() && b.line - 1 < all.size()) b.text = std::string(all[b.line - 1]);
+      }
+      std::stable_sort(c_.bad.begin(), c_.bad.end(),
+                       [](const BadLine& a, const BadLine& b) { return a.line < b.line; });
+    }
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < records_.size(); ++i) {
+      if (records_[i]) order.push_back(i);
+    }
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return std::tie(records_[a]->cell, records_[a]->run) < std::tie(records_[b]->cell, records_[b]->run);
+    });
+    c_.runs.reserve(order.size());
+    for (std::size_t i : order) {
+      c_.runs.push_back(std::move(*records_[i]));
+      c_.run_lines.push_back(lines_[i]);
+    }
+  }
+
+ private:
+  struct Kept {
+    std::uint64_t digest;
+    std::size_t line;
+    std::size_t slot;  // index in `records_`, or npos once refused as a conflict
+  };
+
+  /// A second record of a (cell, run) already read.
+  void again(Kept& k, std::pair<std::uint64_t, std::uint64_t> key, std::uint64_t digest, std::size_t number,
+             std::string_view line) {
+    if (k.slot == std::string::npos) {
+      c_.bad.push_back({number,
+                        fmt::format("cell {} run {} is recorded again (its records at line {} and later conflict)",
+                                    key.first, key.second, k.line),
+                        std::string(line)});
+    } else if (k.digest == digest) {
+      c_.copies.push_back({number, fmt::format("an identical copy of line {}", k.line), std::string(line)});
+    } else {
+      const std::string reason = fmt::format("cell {} run {} is recorded twice with different values (lines {} and {})",
+                                             key.first, key.second, k.line, number);
+      c_.bad.push_back({number, reason, std::string(line)});
+      // The first record of the pair is refused too: neither can be trusted.
+      c_.bad.push_back({k.line, reason, std::string()});
+      records_[k.slot].reset();
+      k.slot = std::string::npos;
+    }
+  }
+
+  StoreContents& c_;
+  const StoreLayout& layout_;
+  std::map<std::pair<std::uint64_t, std::uint64_t>, Kept> seen_;
+  std::vector<std::optional<RunRecord>> records_;
+  std::vector<std::size_t> lines_;
+};
+
+/// The bytes of a store's runs.jsonl; ConfigError when it is missing or unreadable.
+std::string read_runs_file(const fs::path& dir) {
+  const fs::path file = store_path(dir, StorePart::runs);
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw ConfigError(fmt::format("{}: no runs.jsonl: not a results directory", dir.string()));
+  }
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(err)));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return text;
 }
 
 }  // namespace
@@ -188,20 +351,42 @@ void refuse_symlinks(const fs::path& root, const fs::path& path) {
   }
 }
 
-void write_file_atomically(const fs::path& path, const std::string& text) {
+void write_file_atomically(const fs::path& path, const std::string& text, bool sync) {
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   const fs::path tmp = path.string() + ".tmp";
-  if (fs::is_symlink(path)) write_error(path, ELOOP);
+  if (fs::is_symlink(path, ec)) write_error(path, ELOOP);
   const int fd = open_for_writing(tmp, O_TRUNC);
   try {
     write_all(fd, text, tmp);
+    if (sync && ::fsync(fd) != 0) write_error(tmp, errno);
   } catch (...) {
     ::close(fd);
     throw;
   }
   ::close(fd);
-  std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) write_error(path, ec.value());
+}
+
+fs::path store_path(const fs::path& dir, StorePart part) {
+  switch (part) {
+    case StorePart::matrix:
+      return dir / "matrix.json";
+    case StorePart::manifest:
+      return dir / "manifest.json";
+    case StorePart::cells:
+      return dir / "cells.json";
+    case StorePart::runs:
+      return dir / "runs.jsonl";
+    case StorePart::traces:
+      return dir / "traces";
+    case StorePart::rejected:
+      return dir / "runs.rejected.jsonl";
+    case StorePart::lock:
+      return dir / ".lock";
+  }
+  return dir;
 }
 
 json RunRecord::to_json() const {
@@ -266,10 +451,10 @@ StoreLayout StoreLayout::of(const Matrix& matrix) {
 
 StoreLayout StoreLayout::read(const fs::path& dir) {
   std::error_code ec;
-  const json cells = fs::is_regular_file(dir / "cells.json", ec) ? read_json_file(dir / "cells.json") : json(nullptr);
-  const json matrix =
-      fs::is_regular_file(dir / "matrix.json", ec) ? read_json_file(dir / "matrix.json") : json(nullptr);
-  return from_documents(cells, matrix, (dir / "cells.json").string());
+  const fs::path cells_file = store_path(dir, StorePart::cells), matrix_file = store_path(dir, StorePart::matrix);
+  const json cells = fs::is_regular_file(cells_file, ec) ? read_json_file(cells_file) : json(nullptr);
+  const json matrix = fs::is_regular_file(matrix_file, ec) ? read_json_file(matrix_file) : json(nullptr);
+  return from_documents(cells, matrix, cells_file.string());
 }
 
 StoreLayout StoreLayout::from_documents(const json& c, const json& m, const std::string& where) {
@@ -314,129 +499,42 @@ StoreLayout StoreLayout::from_documents(const json& c, const json& m, const std:
 StoreContents ResultsStore::check_lines(const std::string& text, const StoreLayout& layout) {
   StoreContents c;
   c.expected = layout.expected();
-  struct Kept {
-    std::uint64_t digest;
-    std::size_t line;
-    std::size_t slot;  // index in `records`, or npos once refused as a conflict
-  };
-  std::map<std::pair<std::uint64_t, std::uint64_t>, Kept> seen;
-  std::vector<std::optional<RunRecord>> records;
-  std::vector<std::size_t> lines;
-  std::size_t start = 0, number = 0;
-  while (start < text.size()) {
-    ++number;
-    const std::size_t nl = text.find('\n', start);
-    if (nl == std::string::npos) {
-      c.torn =
-          BadLine{number, "incomplete last line (no newline: a run being written, or cut off)", text.substr(start)};
-      break;
-    }
-    const std::string_view line(text.data() + start, nl - start);
-    start = nl + 1;
-    const auto refuse = [&](std::string reason) { c.bad.push_back({number, std::move(reason), std::string(line)}); };
-    if (line.find_first_not_of(" \t\r") == std::string_view::npos) {
-      refuse("an empty line");
-      continue;
-    }
-    if (json_depth_exceeded(line, 16) != std::string::npos) {
-      refuse("a record must nest at most 16 levels deep");
-      continue;
-    }
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::exception& e) {
-      std::string what = e.what();
-      if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
-      refuse(fmt::format("not valid JSON ({}): {}", what, excerpt(line)));
-      continue;
-    }
-    if (auto reason = check_record(j, layout)) {
-      refuse(*reason);
-      continue;
-    }
-    const std::pair key{j.at("cell").get<std::uint64_t>(), j.at("run").get<std::uint64_t>()};
-    json canonical = j;
-    for (const auto& f : timing_fields()) canonical.erase(f);
-    const std::uint64_t digest = std::hash<std::string>{}(canonical.dump());
-    auto it = seen.find(key);
-    if (it != seen.end()) {
-      Kept& k = it->second;
-      if (k.slot == std::string::npos) {
-        refuse(fmt::format("cell {} run {} is recorded again (its records at line {} and later conflict)", key.first,
-                           key.second, k.line));
-      } else if (k.digest == digest) {
-        c.copies.push_back({number, fmt::format("an identical copy of line {}", k.line), std::string(line)});
-      } else {
-        refuse(fmt::format("cell {} run {} is recorded twice with different values (lines {} and {})", key.first,
-                           key.second, k.line, number));
-        // The first record of the pair is refused too: neither can be trusted.
-        const std::size_t first = k.line;
-        c.bad.push_back({first,
-                         fmt::format("cell {} run {} is recorded twice with different values (lines {} and {})",
-                                     key.first, key.second, first, number),
-                         std::string()});
-        records[k.slot].reset();
-        k.slot = std::string::npos;
-      }
-      continue;
-    }
-    seen.emplace(key, Kept{digest, number, records.size()});
-    records.push_back(RunRecord::from_json(j));
-    lines.push_back(number);
+  LineChecker checker(c, layout);
+  const std::size_t torn =
+      for_each_line(text, [&](std::size_t number, std::string_view line) { checker.check(number, line); });
+  if (torn != 0) {
+    std::size_t start = text.rfind('\n');
+    start = start == std::string::npos ? 0 : start + 1;
+    c.torn = BadLine{torn, "incomplete last line (no newline: a run being written, or cut off)", text.substr(start)};
   }
-  // Fill in the text of conflicting first records and keep the line order.
-  if (!c.bad.empty()) {
-    std::vector<std::string_view> all;
-    for (std::size_t b = 0, n = 0; b < text.size() && n < number; ++n) {
-      const std::size_t e = text.find('\n', b);
-      all.emplace_back(text.data() + b, (e == std::string::npos ? text.size() : e) - b);
-      if (e == std::string::npos) break;
-      b = e + 1;
-    }
-    for (auto& b : c.bad) {
-      if (b.text.empty() && b.line - 1 < all.size()) b.text = std::string(all[b.line - 1]);
-    }
-    std::stable_sort(c.bad.begin(), c.bad.end(), [](const BadLine& a, const BadLine& b) { return a.line < b.line; });
-  }
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    if (records[i]) order.push_back(i);
-  }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::tie(records[a]->cell, records[a]->run) < std::tie(records[b]->cell, records[b]->run);
-  });
-  c.runs.reserve(order.size());
-  for (std::size_t i : order) {
-    c.runs.push_back(std::move(*records[i]));
-    c.run_lines.push_back(lines[i]);
-  }
+  checker.finish(text);
   return c;
 }
 
 StoreContents ResultsStore::read_store(const fs::path& dir, const StoreLayout& layout) {
-  const fs::path file = dir / "runs.jsonl";
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    throw ConfigError(fmt::format("{}: no runs.jsonl: not a results directory", dir.string()));
-  }
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
-  std::string text;
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(err)));
+  return check_lines(read_runs_file(dir), layout);
+}
+
+StoreText ResultsStore::read_text(const fs::path& dir, const StoreLayout& layout) {
+  StoreText t;
+  t.text = read_runs_file(dir);
+  t.contents = check_lines(t.text, layout);
+  return t;
+}
+
+std::vector<std::string_view> StoreText::valid_lines() const {
+  std::vector<std::size_t> valid = contents.run_lines;
+  std::sort(valid.begin(), valid.end());
+  std::vector<std::string_view> out;
+  out.reserve(valid.size());
+  std::size_t k = 0;
+  for_each_line(text, [&](std::size_t number, std::string_view line) {
+    if (k < valid.size() && number == valid[k]) {
+      out.push_back(line);
+      ++k;
     }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return check_lines(text, layout);
+  });
+  return out;
 }
 
 std::string ResultsStore::describe_bad(const fs::path& file, const StoreContents& c) {
@@ -447,38 +545,50 @@ std::string ResultsStore::describe_bad(const fs::path& file, const StoreContents
   return s;
 }
 
+namespace {
+
+/// Clears the trace of each record whose trace file is missing or damaged; the
+/// number of them and a line naming the first.
+std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
+  std::size_t damaged = 0;
+  std::string first;
+  for (auto& r : runs) {
+    if (r.trace.empty()) continue;
+    const fs::path file = ResultsStore::trace_path(dir, r);
+    std::error_code ec;
+    std::optional<std::string> problem;
+    if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec)) {
+      problem = "missing";
+    } else {
+      problem = ResultsStore::check_trace(read_file(file));
+    }
+    if (!problem) continue;
+    if (++damaged == 1)
+      first = fmt::format("{}: {} (the trace of cell {} run {})", file.string(), *problem, r.cell, r.run);
+    r.trace.clear();
+  }
+  return {damaged, first};
+}
+
+}  // namespace
+
 std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOptions& options) {
   StoreContents c = read_store(dir, StoreLayout::read(dir));
+  const fs::path runs_file = store_path(dir, StorePart::runs);
   if (!c.bad.empty()) {
     if (!options.skip_bad) {
-      throw ConfigError(describe_bad(dir / "runs.jsonl", c) +
+      throw ConfigError(describe_bad(runs_file, c) +
                         "; pass --skip-bad to read the store without them, or repair it with noisebench run MATRIX "
                         "--out " +
                         dir.string() + " --resume, which moves them to runs.rejected.jsonl");
     }
     if (options.notes) {
       options.notes->push_back(fmt::format("skipped {} bad lines of {} (--skip-bad); the first: {}", c.bad.size(),
-                                           (dir / "runs.jsonl").string(), describe_bad(dir / "runs.jsonl", c)));
+                                           runs_file.string(), describe_bad(runs_file, c)));
     }
   }
   if (options.traces) {
-    std::size_t damaged = 0;
-    std::string first;
-    for (auto& r : c.runs) {
-      if (r.trace.empty()) continue;
-      const fs::path file = dir / r.trace;
-      std::error_code ec;
-      std::optional<std::string> problem;
-      if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec)) {
-        problem = "missing";
-      } else {
-        problem = check_trace(read_file(file));
-      }
-      if (!problem) continue;
-      if (++damaged == 1)
-        first = fmt::format("{}: {} (the trace of cell {} run {})", file.string(), *problem, r.cell, r.run);
-      r.trace.clear();
-    }
+    const auto [damaged, first] = drop_damaged_traces(dir, c.runs);
     if (damaged > 0) {
       if (!options.skip_bad) {
         throw ConfigError(fmt::format("{}{}; pass --skip-bad to read the store without those traces", first,
@@ -491,8 +601,7 @@ std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOp
     }
   }
   if (options.notes && c.torn) {
-    options.notes->push_back(
-        fmt::format("{}:{}: {}: not read", (dir / "runs.jsonl").string(), c.torn->line, c.torn->reason));
+    options.notes->push_back(fmt::format("{}:{}: {}: not read", runs_file.string(), c.torn->line, c.torn->reason));
   }
   return std::move(c.runs);
 }
@@ -552,13 +661,81 @@ std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
 
 bool ResultsStore::exists(const fs::path& dir) {
   std::error_code ec;
-  return fs::exists(dir / "runs.jsonl", ec) || fs::exists(dir / "matrix.json", ec);
+  return fs::exists(store_path(dir, StorePart::runs), ec) || fs::exists(store_path(dir, StorePart::matrix), ec);
+}
+
+bool ResultsStore::complete(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(store_path(dir, StorePart::matrix), ec) && fs::exists(store_path(dir, StorePart::runs), ec);
+}
+
+// ---- the documents ----
+
+json ResultsStore::read_document(const fs::path& dir, StorePart part) {
+  const fs::path file = store_path(dir, part);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return nullptr;
+  return read_json_file(file);
+}
+
+void ResultsStore::write_document(const fs::path& dir, StorePart part, const json& doc) {
+  write_file_atomically(store_path(dir, part), doc.dump(part == StorePart::cells ? 1 : 2) + "\n");
+}
+
+json ResultsStore::read_cells(const fs::path& dir) {
+  const fs::path file = store_path(dir, StorePart::cells);
+  if (!fs::is_regular_file(file)) {
+    throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
+  }
+  json doc = read_json_file(file);
+  if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
+    throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", file.string()));
+  }
+  return doc;
+}
+
+json ResultsStore::cells_document(const Matrix& matrix) {
+  const auto component = [](const ComponentSpec& c) {
+    return json{{"plugin", c.plugin}, {"label", c.label}, {"params", c.params}, {"swept", c.swept}};
+  };
+  json cells = json::array();
+  for (const auto& c : matrix.cells) {
+    json layers = json::array();
+    for (const auto& l : c.noise.layers) layers.push_back(component(l));
+    cells.push_back({{"cell", c.index},
+                     {"key", c.key},
+                     {"budget", c.budget},
+                     {"problem", component(c.problem)},
+                     {"noise", {{"label", c.noise.label}, {"layers", layers}}},
+                     {"optimizer", component(c.optimizer)}});
+  }
+  return json{{"runs", matrix.runs}, {"cells", cells}};
+}
+
+fs::path ResultsStore::trace_path(const fs::path& dir, const RunRecord& record) {
+  return record.trace.empty() ? fs::path() : dir / record.trace;
+}
+
+std::optional<std::string> ResultsStore::read_trace(const fs::path& dir, const RunRecord& record) {
+  if (record.trace.empty()) return std::nullopt;
+  std::error_code ec;
+  const fs::path file = trace_path(dir, record);
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  return read_file(file);
+}
+
+bool ResultsStore::is_part(const fs::path& relative) {
+  for (const StorePart part : {StorePart::matrix, StorePart::manifest, StorePart::cells, StorePart::runs,
+                               StorePart::traces, StorePart::rejected, StorePart::lock}) {
+    if (relative == store_path(fs::path(), part)) return true;
+  }
+  return false;
 }
 
 // ---- the lock ----
 
 StoreLock::StoreLock(const fs::path& dir, const std::string& command) {
-  const fs::path file = dir / ".lock";
+  const fs::path file = store_path(dir, StorePart::lock);
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) write_error(file, errno);
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -606,6 +783,81 @@ void make_store_dir(const fs::path& dir) {
   }
 }
 
+/// Refuses a store whose parts are symbolic links.
+void refuse_linked_parts(const fs::path& dir) {
+  for (const StorePart part : {StorePart::traces, StorePart::runs, StorePart::matrix, StorePart::cells,
+                               StorePart::manifest, StorePart::rejected}) {
+    if (fs::is_symlink(store_path(dir, part))) write_error(store_path(dir, part), ELOOP);
+  }
+}
+
+/// Resume: the stored matrix must be the one given.
+void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
+  const fs::path stored = store_path(dir, StorePart::matrix);
+  const fs::path runs = store_path(dir, StorePart::runs);
+  if (fs::exists(stored)) {
+    json old;
+    try {
+      old = read_json_file(stored);
+    } catch (const ConfigError& e) {
+      throw ConfigError(
+          fmt::format("{}; cannot resume: restore it from the matrix file or choose another --out", e.what()));
+    }
+    if (old != matrix.source) {
+      throw ConfigError(
+          fmt::format("{}: --resume refused: the stored matrix differs from the one given; resume "
+                      "with the same matrix or choose another --out",
+                      stored.string()));
+    }
+  } else if (fs::exists(runs) && fs::file_size(runs) > 0) {
+    throw ConfigError(
+        fmt::format("{}: --resume refused: the store holds runs but no matrix.json, so they cannot be "
+                    "checked against the matrix given; copy the matrix the runs were made with to {} "
+                    "and resume again, or choose another --out",
+                    dir.string(), stored.string()));
+  }
+}
+
+/// Resume: moves the lines of `t` that are not valid records to
+/// runs.rejected.jsonl and keeps the others; a notice saying so, or "".
+std::string move_bad_lines(const fs::path& dir, const StoreText& t) {
+  const StoreContents& c = t.contents;
+  std::vector<BadLine> moved = c.bad;
+  moved.insert(moved.end(), c.copies.begin(), c.copies.end());
+  if (c.torn) moved.push_back(*c.torn);
+  if (moved.empty()) return "";
+  std::sort(moved.begin(), moved.end(), [](const BadLine& a, const BadLine& b) { return a.line < b.line; });
+  // The lines moved aside first (appended, fsync'd), then runs.jsonl
+  // replaced by its valid lines: a crash in between leaves a copy in
+  // both, never a line in neither.
+  std::string rejected;
+  for (const auto& b : moved) {
+    rejected += json{{"line", b.line}, {"reason", b.reason}, {"text", b.text}}.dump(-1, ' ', false,
+                                                                                    json::error_handler_t::replace) +
+                "\n";
+  }
+  const fs::path rejected_file = store_path(dir, StorePart::rejected);
+  const int rfd = open_for_writing(rejected_file, O_APPEND);
+  write_all(rfd, rejected, rejected_file);
+  ::fsync(rfd);
+  ::close(rfd);
+  std::string kept;
+  for (const std::string_view line : t.valid_lines()) {
+    kept += line;
+    kept += '\n';
+  }
+  const fs::path runs = store_path(dir, StorePart::runs);
+  write_file_atomically(runs, kept, true);
+  std::string what = fmt::format("{} bad", c.bad.size());
+  if (!c.copies.empty()) what += fmt::format(", {} duplicate", c.copies.size());
+  if (c.torn) what += ", 1 incomplete";
+  return fmt::format(
+      "resume: moved {} lines of {} ({}; the first: line {}: {}) to {}; the {} valid "
+      "records are kept and the missing runs are run again",
+      moved.size(), runs.string(), what, moved.front().line, moved.front().reason, rejected_file.string(),
+      c.runs.size());
+}
+
 }  // namespace
 
 ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resume, const json& manifest) : dir_(dir) {
@@ -618,115 +870,24 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
                     "choose another --out",
                     dir.string()));
   }
-  for (const char* name :
-       {"traces", "runs.jsonl", "matrix.json", "cells.json", "manifest.json", "runs.rejected.jsonl"}) {
-    if (fs::is_symlink(dir / name)) write_error(dir / name, ELOOP);
-  }
+  refuse_linked_parts(dir);
+  const fs::path traces = store_path(dir, StorePart::traces);
   std::error_code ec;
-  fs::create_directories(dir / "traces", ec);
-  if (ec) throw ConfigError(fmt::format("{}: cannot create: {}", (dir / "traces").string(), ec.message()));
-  const fs::path runs = dir / "runs.jsonl";
+  fs::create_directories(traces, ec);
+  if (ec) throw ConfigError(fmt::format("{}: cannot create: {}", traces.string(), ec.message()));
+  const fs::path runs = store_path(dir, StorePart::runs);
   if (present) {
-    const fs::path stored = dir / "matrix.json";
-    if (fs::exists(stored)) {
-      json old;
-      try {
-        old = read_json_file(stored);
-      } catch (const ConfigError& e) {
-        throw ConfigError(
-            fmt::format("{}; cannot resume: restore it from the matrix file or choose another --out", e.what()));
-      }
-      if (old != matrix.source) {
-        throw ConfigError(
-            fmt::format("{}: --resume refused: the stored matrix differs from the one given; resume "
-                        "with the same matrix or choose another --out",
-                        stored.string()));
-      }
-    } else if (fs::exists(runs) && fs::file_size(runs) > 0) {
-      throw ConfigError(
-          fmt::format("{}: --resume refused: the store holds runs but no matrix.json, so they cannot be "
-                      "checked against the matrix given; copy the matrix the runs were made with to {} "
-                      "and resume again, or choose another --out",
-                      dir.string(), stored.string()));
-    }
+    check_stored_matrix(dir, matrix);
     if (fs::exists(runs)) {
-      const StoreContents c = read_store(dir, StoreLayout::of(matrix));
-      for (const auto& r : c.runs) done_.emplace(r.cell, r.run);
-      std::vector<BadLine> moved = c.bad;
-      moved.insert(moved.end(), c.copies.begin(), c.copies.end());
-      if (c.torn) moved.push_back(*c.torn);
-      if (!moved.empty()) {
-        std::sort(moved.begin(), moved.end(), [](const BadLine& a, const BadLine& b) { return a.line < b.line; });
-        // The lines moved aside first (appended, fsync'd), then runs.jsonl
-        // replaced by its valid lines: a crash in between leaves a copy in
-        // both, never a line in neither.
-        std::string rejected;
-        for (const auto& b : moved) {
-          rejected += json{{"line", b.line}, {"reason", b.reason}, {"text", b.text}}.dump(
-                          -1, ' ', false, json::error_handler_t::replace) +
-                      "\n";
-        }
-        const fs::path rejected_file = dir / "runs.rejected.jsonl";
-        const int rfd = open_for_writing(rejected_file, O_APPEND);
-        write_all(rfd, rejected, rejected_file);
-        ::fsync(rfd);
-        ::close(rfd);
-        const std::string text = read_file(runs);
-        std::vector<std::size_t> keep = c.run_lines;
-        std::sort(keep.begin(), keep.end());
-        std::string kept;
-        std::size_t start = 0, number = 0, k = 0;
-        while (start < text.size() && k < keep.size()) {
-          ++number;
-          const std::size_t nl = text.find('\n', start);
-          if (nl == std::string::npos) break;
-          if (number == keep[k]) {
-            kept.append(text, start, nl + 1 - start);
-            ++k;
-          }
-          start = nl + 1;
-        }
-        const fs::path tmp = dir / "runs.jsonl.tmp";
-        const int tfd = open_for_writing(tmp, O_TRUNC);
-        write_all(tfd, kept, tmp);
-        if (::fsync(tfd) != 0) write_error(tmp, errno);
-        ::close(tfd);
-        fs::rename(tmp, runs);
-        std::string what = fmt::format("{} bad", c.bad.size());
-        if (!c.copies.empty()) what += fmt::format(", {} duplicate", c.copies.size());
-        if (c.torn) what += ", 1 incomplete";
-        notices_.push_back(
-            fmt::format("resume: moved {} lines of {} ({}; the first: line {}: {}) to {}; the {} valid "
-                        "records are kept and the missing runs are run again",
-                        moved.size(), runs.string(), what, moved.front().line, moved.front().reason,
-                        rejected_file.string(), c.runs.size()));
-      }
+      const StoreText t = read_text(dir, StoreLayout::of(matrix));
+      for (const auto& r : t.contents.runs) done_.emplace(r.cell, r.run);
+      if (std::string notice = move_bad_lines(dir, t); !notice.empty()) notices_.push_back(std::move(notice));
     }
   }
-  if (!fs::exists(dir / "matrix.json")) write_file_atomically(dir / "matrix.json", matrix.source.dump(2) + "\n");
-  json cells = json::array();
-  for (const auto& c : matrix.cells) {
-    json layers = json::array();
-    for (const auto& l : c.noise.layers)
-      layers.push_back({{"plugin", l.plugin}, {"label", l.label}, {"params", l.params}, {"swept", l.swept}});
-    cells.push_back({{"cell", c.index},
-                     {"key", c.key},
-                     {"budget", c.budget},
-                     {"problem",
-                      {{"plugin", c.problem.plugin},
-                       {"label", c.problem.label},
-                       {"params", c.problem.params},
-                       {"swept", c.problem.swept}}},
-                     {"noise", {{"label", c.noise.label}, {"layers", layers}}},
-                     {"optimizer",
-                      {{"plugin", c.optimizer.plugin},
-                       {"label", c.optimizer.label},
-                       {"params", c.optimizer.params},
-                       {"swept", c.optimizer.swept}}}});
-  }
-  write_file_atomically(dir / "cells.json", json{{"runs", matrix.runs}, {"cells", cells}}.dump(1) + "\n");
-  if (!present || !fs::exists(dir / "manifest.json")) {
-    write_file_atomically(dir / "manifest.json", manifest.dump(2) + "\n");
+  if (!fs::exists(store_path(dir, StorePart::matrix))) write_document(dir, StorePart::matrix, matrix.source);
+  write_document(dir, StorePart::cells, cells_document(matrix));
+  if (!present || !fs::exists(store_path(dir, StorePart::manifest))) {
+    write_document(dir, StorePart::manifest, manifest);
   }
   fd_ = open_for_writing(runs, O_APPEND);
   lock_fd_ = lock.release();
@@ -747,31 +908,136 @@ std::size_t ResultsStore::size() const {
   return done_.size();
 }
 
+namespace {
+
+/// A record as a line of runs.jsonl, with its newline.
+std::string record_line(const RunRecord& record) {
+  return record.to_json().dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+/// The relative path of a run's trace.
+std::string trace_name(std::size_t cell, int run) {
+  return fmt::format("{}/c{:04d}_r{:04d}.csv", store_path(fs::path(), StorePart::traces).string(), cell, run);
+}
+
+}  // namespace
+
 void ResultsStore::append(const RunRecord& record) {
-  const std::string line = record.to_json().dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  const std::string line = record_line(record);
   std::lock_guard lock(mutex_);
   if (done_.count({record.cell, record.run}) != 0) return;
   // One write call per line (O_APPEND), then fsync: the line is whole on disk
   // before the run counts as done.
+  const fs::path runs = store_path(dir_, StorePart::runs);
   std::size_t written = 0;
   while (written < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw Error(fmt::format("{}: write failed: {}", (dir_ / "runs.jsonl").string(), std::strerror(errno)));
+      throw Error(fmt::format("{}: write failed: {}", runs.string(), std::strerror(errno)));
     }
     written += static_cast<std::size_t>(n);
   }
   if (::fsync(fd_) != 0) {
-    throw Error(fmt::format("{}: fsync failed: {}", (dir_ / "runs.jsonl").string(), std::strerror(errno)));
+    throw Error(fmt::format("{}: fsync failed: {}", runs.string(), std::strerror(errno)));
   }
   done_.emplace(record.cell, record.run);
 }
 
 std::string ResultsStore::write_trace(std::size_t cell, int run, const std::string& csv) const {
-  const std::string rel = fmt::format("traces/c{:04d}_r{:04d}.csv", cell, run);
+  const std::string rel = trace_name(cell, run);
   write_file_atomically(dir_ / rel, csv);
   return rel;
+}
+
+// ---- a store written from parts of others ----
+
+namespace {
+
+/// Creates the output directory of a StoreWriter; ConfigError naming `command` when it cannot be one.
+const fs::path& make_output_dir(const fs::path& dir, const std::string& command) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw ConfigError(fmt::format("{}: --out must be a directory, got a file: {}", command, dir.string()));
+  }
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw ConfigError(
+        fmt::format("{}: cannot create the output directory {}: {}", command, dir.string(), ec.message()));
+  }
+  return dir;
+}
+
+}  // namespace
+
+StoreWriter::StoreWriter(const fs::path& dir, const std::string& command)
+    : dir_(dir), command_(command), lock_(make_output_dir(dir, command), command) {
+  if (ResultsStore::exists(dir_)) {
+    throw ConfigError(
+        fmt::format("{}: --out {} already holds results; choose a new directory", command_, dir_.string()));
+  }
+}
+
+void StoreWriter::refuse_links() const {
+  const fs::path runs = store_path(dir_, StorePart::runs);
+  std::error_code ec;
+  for (const fs::path& p : {store_path(dir_, StorePart::traces), runs, fs::path(runs.string() + ".tmp"),
+                            store_path(dir_, StorePart::matrix), store_path(dir_, StorePart::cells),
+                            store_path(dir_, StorePart::manifest)}) {
+    if (fs::is_symlink(p, ec)) {
+      throw ConfigError(
+          fmt::format("{}: {} is a symbolic link; noisebench does not write through links in a "
+                      "results directory: remove it or choose another --out",
+                      command_, p.string()));
+    }
+  }
+}
+
+void StoreWriter::begin() {
+  const fs::path traces = store_path(dir_, StorePart::traces);
+  fs::create_directories(traces);
+  std::error_code ec;
+  if (fs::is_symlink(traces, ec)) {
+    throw ConfigError(
+        fmt::format("{}: {} is a symbolic link; noisebench does not write through links in a results "
+                    "directory: remove it or choose another --out",
+                    command_, traces.string()));
+  }
+}
+
+void StoreWriter::add_line(std::string_view line) {
+  runs_ += line;
+  runs_ += '\n';
+}
+
+void StoreWriter::add(const RunRecord& record) { runs_ += record_line(record); }
+
+bool StoreWriter::copy_trace(const fs::path& from, const std::string& relative) const {
+  const fs::path source = from / relative, target = dir_ / relative;
+  std::error_code ec;
+  if (fs::is_symlink(target, ec)) {
+    throw ConfigError(
+        fmt::format("{}: {} is a symbolic link; noisebench does not write through links in a "
+                    "results directory",
+                    command_, target.string()));
+  }
+  if (!fs::exists(source)) return false;
+  fs::create_directories(target.parent_path());
+  fs::copy_file(source, target, fs::copy_options::overwrite_existing);
+  return true;
+}
+
+std::string StoreWriter::write_trace(std::size_t cell, int run, const std::string& csv) const {
+  const std::string rel = trace_name(cell, run);
+  write_file_atomically(dir_ / rel, csv);
+  return rel;
+}
+
+void StoreWriter::finish(const json& matrix, const json& cells, const json& manifest) {
+  if (!cells.is_null()) ResultsStore::write_document(dir_, StorePart::cells, cells);
+  ResultsStore::write_document(dir_, StorePart::manifest, manifest);
+  write_file_atomically(store_path(dir_, StorePart::runs), runs_, true);
+  ResultsStore::write_document(dir_, StorePart::matrix, matrix);
 }
 
 }  // namespace noisebench

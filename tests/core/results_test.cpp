@@ -10,6 +10,7 @@
 #include <functional>
 #include <numeric>
 #include <random>
+#include <set>
 
 using namespace noisebench;
 using nlohmann::json;
@@ -452,4 +453,118 @@ TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
   EXPECT_TRUE(runs[0].trace.empty()) << "a damaged trace is left out, never read as zeros";
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("left out 2 missing or damaged traces"), std::string::npos) << notes[0];
+}
+
+TEST(StoreLayoutNames, EveryPartHasOneNameAndIsKnownAsAPart) {
+  const std::filesystem::path dir("store");
+  EXPECT_EQ(store_path(dir, StorePart::runs), dir / "runs.jsonl");
+  EXPECT_EQ(store_path(dir, StorePart::cells), dir / "cells.json");
+  EXPECT_EQ(store_path(dir, StorePart::traces), dir / "traces");
+  EXPECT_EQ(store_part_name(StorePart::lock), ".lock");
+  std::set<std::string> names;
+  for (const StorePart part : {StorePart::matrix, StorePart::manifest, StorePart::cells, StorePart::runs,
+                               StorePart::traces, StorePart::rejected, StorePart::lock}) {
+    EXPECT_TRUE(ResultsStore::is_part(store_part_name(part))) << store_part_name(part);
+    names.insert(store_part_name(part));
+  }
+  EXPECT_EQ(names.size(), 7u);
+  EXPECT_FALSE(ResultsStore::is_part("report"));
+  EXPECT_FALSE(ResultsStore::is_part("traces/c0000_r0000.csv"));
+}
+
+TEST(StoreReader, ValidLinesAreTheKeptRecordsByteForByteInFileOrder) {
+  test::TempDir dir;
+  const Matrix m = small(3);
+  {
+    ResultsStore store(dir.path(), m, false, json::object());
+    for (int run : {2, 0, 1}) store.append(record(0, run));
+  }
+  auto lines = lines_of(test::read_file(dir / "runs.jsonl"));
+  ASSERT_EQ(lines.size(), 3u);
+  const std::vector<std::string> good = lines;
+  // A bad line, an identical copy and a torn last line: none of them is a valid line.
+  lines.insert(lines.begin() + 1, "junk{");
+  lines.push_back(good[0]);
+  test::write_file(dir / "runs.jsonl", joined(lines) + R"({"cell": 0, "ru)");
+  const StoreText t = ResultsStore::read_text(dir.path(), StoreLayout::of(m));
+  EXPECT_EQ(t.text, test::read_file(dir / "runs.jsonl"));
+  EXPECT_EQ(t.contents.bad.size(), 1u);
+  EXPECT_EQ(t.contents.copies.size(), 1u);
+  ASSERT_TRUE(t.contents.torn.has_value());
+  const auto valid = t.valid_lines();
+  ASSERT_EQ(valid.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(std::string(valid[i]), good[i]) << i;
+  // The records themselves are sorted by run.
+  EXPECT_EQ(t.contents.runs.front().run, 0);
+}
+
+TEST(StoreReader, CellsJsonIsReadThroughTheStoreWithItsOwnErrors) {
+  test::TempDir dir;
+  try {
+    ResultsStore::read_cells(dir.path());
+    ADD_FAILURE() << "no cells.json accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.path().string() + ": no cells.json: not a results directory");
+  }
+  test::write_file(dir / "cells.json", R"({"cells": 3})");
+  try {
+    ResultsStore::read_cells(dir.path());
+    ADD_FAILURE() << "cells that are not an array accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "cells.json").string() + ": cells must be an array of the store's cells");
+  }
+  const Matrix m = small(4);
+  { ResultsStore store(dir / "s", m, false, json::object()); }
+  const json cells = ResultsStore::read_cells(dir / "s");
+  EXPECT_EQ(cells, ResultsStore::cells_document(m));
+  EXPECT_EQ(cells.at("runs"), 4);
+  EXPECT_EQ(test::read_file(dir / "s" / "cells.json"), ResultsStore::cells_document(m).dump(1) + "\n");
+  EXPECT_TRUE(ResultsStore::read_document(dir / "s", StorePart::rejected).is_null()) << "absent: null";
+}
+
+TEST(StoreWriter, WritesAStoreOnlyAtFinishAndRefusesOneThatHoldsResults) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  {
+    StoreWriter w(dir / "out", "merge");
+    w.begin();
+    w.add(record(0, 1));
+    EXPECT_EQ(w.write_trace(0, 1, "iteration,evaluations\n0,1\n"), "traces/c0000_r0001.csv");
+  }
+  EXPECT_FALSE(ResultsStore::exists(dir / "out")) << "a writer that does not finish leaves no store";
+  {
+    StoreWriter w(dir / "out", "merge");
+    w.begin();
+    RunRecord r = record(0, 1);
+    r.trace = w.write_trace(0, 1, "iteration,evaluations\n0,1\n");
+    w.add(r);
+    w.add_line(record(0, 0).to_json().dump());
+    w.finish(m.source, ResultsStore::cells_document(m), json{{"host", "h"}});
+  }
+  const auto runs = ResultsStore::read_runs(dir / "out", {false, nullptr, true});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].trace, "traces/c0000_r0001.csv");
+  EXPECT_EQ(ResultsStore::read_document(dir / "out", StorePart::manifest), (json{{"host", "h"}}));
+  EXPECT_EQ(ResultsStore::read_document(dir / "out", StorePart::matrix), m.source);
+  // The result is a store like any other: resume accepts it.
+  { ResultsStore resumed(dir / "out", m, true, json::object()); }
+  try {
+    StoreWriter again(dir / "out", "merge");
+    ADD_FAILURE() << "a store overwritten";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "merge: --out " + (dir / "out").string() + " already holds results; choose a new directory");
+  }
+}
+
+TEST(WriteFile, CreatesItsDirectoryReplacesWholeAndRefusesALink) {
+  test::TempDir dir;
+  const auto file = dir / "a" / "b" / "f.txt";
+  write_file_atomically(file, "one\n");
+  write_file_atomically(file, "two\n", true);
+  EXPECT_EQ(test::read_file(file), "two\n");
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".tmp"));
+  std::filesystem::create_symlink(file, dir / "link");
+  EXPECT_THROW(write_file_atomically(dir / "link", "three\n"), ConfigError);
+  EXPECT_EQ(test::read_file(file), "two\n");
 }

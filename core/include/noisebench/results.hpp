@@ -15,6 +15,12 @@
 /// done. Every reader goes through `ResultsStore::read_store`, which checks
 /// each line (a complete, well-typed record of a cell and run of the matrix,
 /// recorded once) and reports the others with their line numbers.
+///
+/// This header (with core/src/results.cpp) is the only code that knows these
+/// names and formats: `store_path` names each part, `ResultsStore` writes a
+/// store while it runs and reads one back (`read_runs`, `read_cells`,
+/// `read_document`, `read_trace`), and `StoreWriter` writes a new store from
+/// parts of others (`noisebench merge`).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -32,6 +38,23 @@
 namespace noisebench {
 
 class Matrix;
+
+/// The parts of a results directory.
+enum class StorePart {
+  matrix,    ///< matrix.json
+  manifest,  ///< manifest.json
+  cells,     ///< cells.json
+  runs,      ///< runs.jsonl
+  traces,    ///< traces/
+  rejected,  ///< runs.rejected.jsonl
+  lock,      ///< .lock
+};
+
+/// The path of `part` in the store `dir`.
+std::filesystem::path store_path(const std::filesystem::path& dir, StorePart part);
+
+/// The file name of `part` ("cells.json"), for messages.
+inline std::string store_part_name(StorePart part) { return store_path({}, part).string(); }
 
 /// One finished run (a line of runs.jsonl).
 struct RunRecord {
@@ -110,6 +133,15 @@ inline const std::vector<std::string>& timing_fields() {
   return fields;
 }
 
+/// A store's runs.jsonl as stored, with its checked contents.
+struct StoreText {
+  std::string text;        ///< the file's bytes
+  StoreContents contents;  ///< `text` checked line by line
+
+  /// The lines of `contents.runs`, in file order, byte for byte and without their newlines.
+  std::vector<std::string_view> valid_lines() const;
+};
+
 /// The append-only store of one matrix's results.
 class ResultsStore {
  public:
@@ -145,6 +177,9 @@ class ResultsStore {
   /// The checked contents of a store's runs.jsonl, bad lines included.
   static StoreContents read_store(const std::filesystem::path& dir, const StoreLayout& layout);
 
+  /// The text of a store's runs.jsonl with its checked contents (what merge copies).
+  static StoreText read_text(const std::filesystem::path& dir, const StoreLayout& layout);
+
   /// Checks the text of a runs.jsonl against a layout (the core of read_store).
   static StoreContents check_lines(const std::string& text, const StoreLayout& layout);
 
@@ -162,6 +197,34 @@ class ResultsStore {
 
   /// True when `dir` holds a store (runs.jsonl or matrix.json).
   static bool exists(const std::filesystem::path& dir);
+
+  /// True when `dir` holds both a matrix.json and a runs.jsonl (a store merge can read).
+  static bool complete(const std::filesystem::path& dir);
+
+  /// A JSON part of a store (matrix, manifest or cells): null when absent,
+  /// ConfigError when malformed.
+  static nlohmann::json read_document(const std::filesystem::path& dir, StorePart part);
+
+  /// Writes a JSON part of a store (matrix, manifest or cells) as the store
+  /// writes it: atomically, indented (cells.json by 1, the others by 2).
+  static void write_document(const std::filesystem::path& dir, StorePart part, const nlohmann::json& doc);
+
+  /// The store's cells.json, an object whose `cells` is an array of the
+  /// store's cells (and `runs` the runs per cell). ConfigError when it is
+  /// missing ("DIR: no cells.json: not a results directory") or not such an object.
+  static nlohmann::json read_cells(const std::filesystem::path& dir);
+
+  /// The cells.json document of a matrix: each cell's resolved components and parameters.
+  static nlohmann::json cells_document(const Matrix& matrix);
+
+  /// The file of a record's trace, or an empty path when it has none.
+  static std::filesystem::path trace_path(const std::filesystem::path& dir, const RunRecord& record);
+
+  /// A record's trace CSV; nullopt when it has none or it is not a regular file.
+  static std::optional<std::string> read_trace(const std::filesystem::path& dir, const RunRecord& record);
+
+  /// True when `relative` (a path inside a store) is one of the parts listed above.
+  static bool is_part(const std::filesystem::path& relative);
 
  private:
   std::filesystem::path dir_;
@@ -188,14 +251,60 @@ class StoreLock {
   int fd_ = -1;
 };
 
+/// Writes a new store from parts of others (`noisebench merge`). The directory
+/// is created and locked first and must not hold results; runs.jsonl lines are
+/// taken as given (byte for byte), each with its trace, and the store is
+/// written at `finish`: cells.json and manifest.json, then runs.jsonl
+/// (fsync'd), then matrix.json. A writer that does not finish leaves no store.
+class StoreWriter {
+ public:
+  /// Creates and locks `dir`; ConfigError naming `command` when `dir` is a
+  /// file, cannot be created, or already holds results.
+  StoreWriter(const std::filesystem::path& dir, const std::string& command);
+
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+
+  const std::filesystem::path& dir() const noexcept { return dir_; }
+
+  /// ConfigError when a part the writer writes is a symbolic link.
+  void refuse_links() const;
+
+  /// Creates traces/ (refusing a link there).
+  void begin();
+
+  /// Adds one line of runs.jsonl as given (without its newline).
+  void add_line(std::string_view line);
+
+  /// Adds one record (as `ResultsStore::append` writes it).
+  void add(const RunRecord& record);
+
+  /// Copies the trace `relative` of the store `from` into this one; false when `from` does not hold it.
+  bool copy_trace(const std::filesystem::path& from, const std::string& relative) const;
+
+  /// Writes a run's trace (CSV) under traces/ and returns its relative path.
+  std::string write_trace(std::size_t cell, int run, const std::string& csv) const;
+
+  /// Writes cells.json (unless null) and manifest.json, then runs.jsonl, then matrix.json.
+  void finish(const nlohmann::json& matrix, const nlohmann::json& cells, const nlohmann::json& manifest);
+
+ private:
+  std::filesystem::path dir_;
+  std::string command_;
+  std::string runs_;
+  StoreLock lock_;
+};
+
 /// Opens `path` for writing without following a symbolic link (O_NOFOLLOW)
 /// and returns the descriptor; ConfigError when `path` is a link, Error on
 /// other failures. `flags` are added to O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW.
 int open_for_writing(const std::filesystem::path& path, int flags);
 
-/// Writes `text` to `path` through a temporary file renamed over it, refusing
-/// symbolic links on the way (the file, and `path`'s directory inside `root`).
-void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+/// Writes `text` to `path` through a temporary file renamed over it, creating
+/// `path`'s directory, refusing symbolic links (the file and the temporary).
+/// With `sync`, the file is fsync'd before it is renamed into place. The one
+/// writer of whole files: the store's documents and every report and export file.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text, bool sync = false);
 
 /// Throws ConfigError when `path` (or one of its parents below `root`) is a symbolic link.
 void refuse_symlinks(const std::filesystem::path& root, const std::filesystem::path& path);
