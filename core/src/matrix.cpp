@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -292,106 +293,145 @@ std::int64_t parse_budget(const Ctx& ctx, const json& b, const std::string& poin
   return ctx.integer(b.at("evaluations"), pointer + "/evaluations", "budget.evaluations", 1);
 }
 
-/// Parses one entry and expands its sweep. Validates plugin name and every parameter.
-std::vector<ComponentSpec> parse_entry(const Ctx& ctx, const json& e, const std::string& pointer, ComponentKind kind,
-                                       const Registry& registry, bool allow_budget) {
+/// Calls `f(index)` for every combination of one element of each of
+/// `sizes.size()` lists, index[k] < sizes[k], the last list fastest (once, with
+/// an empty index, when there are no lists; never when a list is empty). The
+/// one cartesian product of the matrix: sweep axes and noise stacks.
+template <class F>
+void for_each_combination(const std::vector<std::size_t>& sizes, F&& f) {
+  if (std::find(sizes.begin(), sizes.end(), std::size_t{0}) != sizes.end()) return;
+  std::vector<std::size_t> index(sizes.size(), 0);
+  for (;;) {
+    f(static_cast<const std::vector<std::size_t>&>(index));
+    std::size_t a = sizes.size();
+    for (;;) {
+      if (a == 0) return;
+      --a;
+      if (++index[a] < sizes[a]) break;
+      index[a] = 0;
+    }
+  }
+}
+
+/// The number of combinations `for_each_combination` makes (as a double: it may be huge).
+double combinations(const std::vector<std::size_t>& sizes) {
+  double product = 1;
+  for (const std::size_t n : sizes) product *= static_cast<double>(n);
+  return product;
+}
+
+/// One matrix entry's fields before its sweep is expanded.
+struct Entry {
+  std::string plugin, label;
+  const ComponentInfo* info = nullptr;
+  json params = json::object();  ///< each given parameter checked
+  std::optional<std::int64_t> budget;
+  std::vector<std::pair<std::string, std::vector<json>>> axes;  ///< the swept parameters and their values
+};
+
+/// The entry's own fields: plugin (a known component), label, params, budget.
+Entry parse_entry_fields(const Ctx& ctx, const json& e, const std::string& pointer, ComponentKind kind,
+                         const Registry& registry, bool allow_budget) {
   ctx.object(e, pointer, std::string(to_string(kind)) + " entry");
   std::vector<std::string> allowed{"plugin", "label", "params", "sweep"};
   if (allow_budget) allowed.push_back("budget");
   ctx.only(e, pointer, allowed);
   if (!e.contains("plugin")) ctx.fail(pointer, "plugin", "be given (the component name)", e);
-  const std::string plugin = ctx.string(e.at("plugin"), pointer + "/plugin", "plugin", true);
-  const ComponentInfo* info = nullptr;
+  Entry out;
+  out.plugin = ctx.string(e.at("plugin"), pointer + "/plugin", "plugin", true);
   try {
-    info = &registry.get(plugin, kind);
+    out.info = &registry.get(out.plugin, kind);
   } catch (const ConfigError& err) {
     throw ConfigError(fmt::format("{}: {}{}", ctx.file(), err.what(), where(pointer + "/plugin", "")));
   }
-  std::string label = plugin;
-  if (e.contains("label")) label = ctx.string(e.at("label"), pointer + "/label", "label", true);
-  json params = json::object();
+  out.label = out.plugin;
+  if (e.contains("label")) out.label = ctx.string(e.at("label"), pointer + "/label", "label", true);
   if (e.contains("params")) {
     ctx.object(e.at("params"), pointer + "/params", "params");
-    params = e.at("params");
+    out.params = e.at("params");
   }
-  std::optional<std::int64_t> budget;
-  if (e.contains("budget")) budget = parse_budget(ctx, e.at("budget"), pointer + "/budget");
-
+  if (e.contains("budget")) out.budget = parse_budget(ctx, e.at("budget"), pointer + "/budget");
   // Check given parameters one by one so that errors point at the right place.
-  for (auto it = params.begin(); it != params.end(); ++it) {
+  for (auto it = out.params.begin(); it != out.params.end(); ++it) {
     try {
-      it.value() = info->schema.check(it.key(), it.value(), plugin, pointer + "/params/" + it.key(), ctx.file());
+      it.value() =
+          out.info->schema.check(it.key(), it.value(), out.plugin, pointer + "/params/" + it.key(), ctx.file());
     } catch (const ParameterError& err) {
       throw ConfigError(err.what());
     }
   }
+  return out;
+}
 
-  std::vector<std::pair<std::string, std::vector<json>>> axes;
-  if (e.contains("sweep")) {
-    const auto& sweep = e.at("sweep");
-    ctx.object(sweep, pointer + "/sweep", "sweep");
-    for (auto it = sweep.begin(); it != sweep.end(); ++it) {
-      const std::string at = pointer + "/sweep/" + it.key();
-      const std::vector<json> given = sweep_values(ctx, it.value(), at, "sweep." + it.key());
-      if (params.contains(it.key())) {
-        ctx.fail(at, "sweep." + it.key(), "not also be set in params", params.at(it.key()));
-      }
-      std::vector<json> values;
-      for (std::size_t i = 0; i < given.size(); ++i) {
-        try {
-          values.push_back(info->schema.check(it.key(), given[i], plugin,
-                                              it.value().is_array() ? at + "/" + std::to_string(i) : at, ctx.file()));
-        } catch (const ParameterError& err) {
-          throw ConfigError(err.what());
-        }
-      }
-      axes.emplace_back(it.key(), std::move(values));
+/// The entry's sweep: each swept parameter with its checked values, and the size of the expansion.
+void parse_sweep(const Ctx& ctx, const json& e, const std::string& pointer, Entry& entry) {
+  if (!e.contains("sweep")) return;
+  const auto& sweep = e.at("sweep");
+  ctx.object(sweep, pointer + "/sweep", "sweep");
+  for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+    const std::string at = pointer + "/sweep/" + it.key();
+    const std::vector<json> given = sweep_values(ctx, it.value(), at, "sweep." + it.key());
+    if (entry.params.contains(it.key())) {
+      ctx.fail(at, "sweep." + it.key(), "not also be set in params", entry.params.at(it.key()));
     }
+    std::vector<json> values;
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      try {
+        values.push_back(entry.info->schema.check(
+            it.key(), given[i], entry.plugin, it.value().is_array() ? at + "/" + std::to_string(i) : at, ctx.file()));
+      } catch (const ParameterError& err) {
+        throw ConfigError(err.what());
+      }
+    }
+    entry.axes.emplace_back(it.key(), std::move(values));
   }
+  // The expansion's size before anything is expanded.
+  std::vector<std::size_t> sizes;
+  for (const auto& a : entry.axes) sizes.push_back(a.second.size());
+  const double product = combinations(sizes);
+  if (product > static_cast<double>(ctx.limits().max_cells)) {
+    ctx.fail(pointer + "/sweep", "sweep",
+             fmt::format("expand to at most {} combinations (--max-cells)", ctx.limits().max_cells), e.at("sweep"),
+             fmt::format(" ({:.0f} combinations)", product));
+  }
+}
 
-  {
-    // The expansion's size before anything is expanded.
-    double product = 1;
-    for (const auto& a : axes) product *= static_cast<double>(a.second.size());
-    if (product > static_cast<double>(ctx.limits().max_cells)) {
-      ctx.fail(pointer + "/sweep", "sweep",
-               fmt::format("expand to at most {} combinations (--max-cells)", ctx.limits().max_cells), e.at("sweep"),
-               fmt::format(" ({:.0f} combinations)", product));
-    }
-  }
-  if (!is_label_template(label)) ctx.label(label, pointer + "/label");
+/// One component per combination of the swept values, each resolved against the schema and labelled.
+std::vector<ComponentSpec> expand_entry(const Ctx& ctx, const Entry& entry, const std::string& pointer) {
+  std::vector<std::size_t> sizes;
+  for (const auto& a : entry.axes) sizes.push_back(a.second.size());
   std::vector<ComponentSpec> out;
-  std::vector<std::size_t> index(axes.size(), 0);
-  for (;;) {
+  for_each_combination(sizes, [&](const std::vector<std::size_t>& index) {
     ComponentSpec spec;
-    spec.plugin = plugin;
+    spec.plugin = entry.plugin;
     spec.pointer = pointer;
-    spec.budget = budget;
+    spec.budget = entry.budget;
     spec.swept = json::object();
-    json merged = params;
-    for (std::size_t a = 0; a < axes.size(); ++a) {
-      merged[axes[a].first] = axes[a].second[index[a]];
-      spec.swept[axes[a].first] = axes[a].second[index[a]];
+    json merged = entry.params;
+    for (std::size_t a = 0; a < entry.axes.size(); ++a) {
+      merged[entry.axes[a].first] = entry.axes[a].second[index[a]];
+      spec.swept[entry.axes[a].first] = entry.axes[a].second[index[a]];
     }
     try {
-      spec.params = info->schema.resolve(merged, plugin, pointer + "/params", ctx.file());
+      spec.params = entry.info->schema.resolve(merged, entry.plugin, pointer + "/params", ctx.file());
     } catch (const ParameterError& err) {
       throw ConfigError(err.what());
     }
-    spec.label = is_label_template(label) ? fill_label(ctx, label, spec.params, pointer + "/label")
-                                          : expansion_label(label, spec.swept);
+    spec.label = is_label_template(entry.label) ? fill_label(ctx, entry.label, spec.params, pointer + "/label")
+                                                : expansion_label(entry.label, spec.swept);
     ctx.label(spec.label, pointer + "/label");
     out.push_back(std::move(spec));
-    // Advance the odometer (the last axis fastest).
-    std::size_t a = axes.size();
-    while (a > 0) {
-      --a;
-      if (++index[a] < axes[a].second.size()) break;
-      index[a] = 0;
-      if (a == 0) return out;
-    }
-    if (axes.empty()) return out;
-  }
+  });
+  return out;
+}
+
+/// Parses one entry and expands its sweep. Validates plugin name and every parameter.
+std::vector<ComponentSpec> parse_entry(const Ctx& ctx, const json& e, const std::string& pointer, ComponentKind kind,
+                                       const Registry& registry, bool allow_budget) {
+  Entry entry = parse_entry_fields(ctx, e, pointer, kind, registry, allow_budget);
+  parse_sweep(ctx, e, pointer, entry);
+  if (!is_label_template(entry.label)) ctx.label(entry.label, pointer + "/label");
+  return expand_entry(ctx, entry, pointer);
 }
 
 /// Noise element: one entry or a list (a stack). Sweeps inside a stack expand the stack.
@@ -407,15 +447,15 @@ std::vector<NoiseSpec> parse_noise(const Ctx& ctx, const json& e, const std::str
   } else {
     layers.push_back(parse_entry(ctx, e, pointer, ComponentKind::noise, registry, false));
   }
-  double product = 1;
-  for (const auto& l : layers) product *= static_cast<double>(l.size());
+  std::vector<std::size_t> sizes;
+  for (const auto& l : layers) sizes.push_back(l.size());
+  const double product = combinations(sizes);
   if (product > static_cast<double>(ctx.limits().max_cells)) {
     ctx.fail(pointer, "noise stack", fmt::format("expand to at most {} stacks (--max-cells)", ctx.limits().max_cells),
              e, fmt::format(" ({:.0f} stacks)", product));
   }
   std::vector<NoiseSpec> out;
-  std::vector<std::size_t> index(layers.size(), 0);
-  for (;;) {
+  for_each_combination(sizes, [&](const std::vector<std::size_t>& index) {
     NoiseSpec spec;
     spec.pointer = pointer;
     for (std::size_t l = 0; l < layers.size(); ++l) {
@@ -424,18 +464,8 @@ std::vector<NoiseSpec> parse_noise(const Ctx& ctx, const json& e, const std::str
     }
     ctx.label(spec.label, pointer);
     out.push_back(std::move(spec));
-    std::size_t l = layers.size();
-    bool done = true;
-    while (l > 0) {
-      --l;
-      if (++index[l] < layers[l].size()) {
-        done = false;
-        break;
-      }
-      index[l] = 0;
-    }
-    if (done) return out;
-  }
+  });
+  return out;
 }
 
 template <class T>
@@ -448,6 +478,214 @@ void unique_labels(const Ctx& ctx, const std::vector<T>& specs, const std::strin
                                     ctx.file(), what, s.label, it->second, s.pointer));
     }
   }
+}
+
+/// The top-level fields: name, description, seed, runs; the top-level budget, if given.
+std::optional<std::int64_t> parse_header(const Ctx& ctx, const json& doc, Matrix& m) {
+  if (!doc.contains("name")) ctx.fail("/name", "name", "be given", nullptr);
+  m.name = ctx.string(doc.at("name"), "/name", "name", true);
+  // The default output directory is results/<name>: the name must be one path component.
+  bool safe = m.name.size() <= kMaxLabelLength && m.name != "." && m.name != "..";
+  for (const char c : m.name) {
+    safe = safe && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
+  }
+  if (!safe) {
+    ctx.fail("/name", "name",
+             fmt::format("be a file name of at most {} characters (no '/', '\\' or control characters, not . or "
+                         "..): it names the default output directory results/<name>",
+                         kMaxLabelLength),
+             doc.at("name"));
+  }
+  if (doc.contains("description"))
+    m.description = ctx.string(doc.at("description"), "/description", "description", false);
+  if (doc.contains("seed")) m.seed = static_cast<std::uint64_t>(ctx.integer(doc.at("seed"), "/seed", "seed", 0));
+  if (!doc.contains("runs")) ctx.fail("/runs", "runs", "be given (runs per cell)", nullptr);
+  m.runs = static_cast<int>(ctx.integer(doc.at("runs"), "/runs", "runs", 1, 1'000'000));
+  std::optional<std::int64_t> budget;
+  if (doc.contains("budget")) budget = parse_budget(ctx, doc.at("budget"), "/budget");
+  return budget;
+}
+
+/// The matrix's components after sweep expansion.
+struct Components {
+  std::vector<ComponentSpec> problems, optimizers;
+  std::vector<NoiseSpec> noises;
+};
+
+/// The problems, noise stacks and optimizers, expanded; labels unique in each list.
+Components parse_components(const Ctx& ctx, const json& doc, const Registry& registry) {
+  auto list = [&](const char* key, bool required) -> const json* {
+    const std::string at = std::string("/") + key;
+    if (!doc.contains(key)) {
+      if (required) ctx.fail(at, key, "be given (a non-empty array)", nullptr);
+      return nullptr;
+    }
+    const json& v = doc.at(key);
+    if (!v.is_array() || (required && v.empty())) ctx.fail(at, key, "be a non-empty array", v);
+    return &v;
+  };
+  Components c;
+  const json* ps = list("problems", true);
+  for (std::size_t i = 0; i < ps->size(); ++i) {
+    auto v = parse_entry(ctx, (*ps)[i], "/problems/" + std::to_string(i), ComponentKind::problem, registry, true);
+    c.problems.insert(c.problems.end(), v.begin(), v.end());
+  }
+  if (const json* ns = list("noise", false); ns != nullptr) {
+    for (std::size_t i = 0; i < ns->size(); ++i) {
+      auto v = parse_noise(ctx, (*ns)[i], "/noise/" + std::to_string(i), registry);
+      c.noises.insert(c.noises.end(), v.begin(), v.end());
+    }
+  }
+  if (c.noises.empty()) c.noises.push_back(NoiseSpec{{}, "none", "/noise"});
+  const json* os = list("optimizers", true);
+  for (std::size_t i = 0; i < os->size(); ++i) {
+    auto v = parse_entry(ctx, (*os)[i], "/optimizers/" + std::to_string(i), ComponentKind::optimizer, registry, true);
+    c.optimizers.insert(c.optimizers.end(), v.begin(), v.end());
+  }
+  unique_labels(ctx, c.problems, "problem");
+  unique_labels(ctx, c.noises, "noise");
+  unique_labels(ctx, c.optimizers, "optimizer");
+  return c;
+}
+
+/// "assessment": how each run's final score is measured.
+AssessmentSpec parse_assessment(const Ctx& ctx, const json& doc) {
+  AssessmentSpec spec;
+  if (!doc.contains("assessment")) return spec;
+  const json& a = doc.at("assessment");
+  ctx.object(a, "/assessment", "assessment");
+  ctx.only(a, "/assessment", {"mode", "selection_samples", "final_samples"});
+  if (a.contains("selection_samples")) {
+    spec.selection_samples = static_cast<int>(
+        ctx.integer(a.at("selection_samples"), "/assessment/selection_samples", "selection_samples", 1, 100000));
+  }
+  if (a.contains("final_samples")) {
+    spec.final_samples =
+        static_cast<int>(ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1, 100000));
+  }
+  if (a.contains("mode")) {
+    const std::string mode = ctx.string(a.at("mode"), "/assessment/mode", "mode", true);
+    const std::vector<std::string> modes{"auto", "true_value", "reevaluate"};
+    if (mode == "auto") {
+      spec.mode = AssessmentSpec::Mode::automatic;
+    } else if (mode == "true_value") {
+      spec.mode = AssessmentSpec::Mode::true_value;
+    } else if (mode == "reevaluate") {
+      spec.mode = AssessmentSpec::Mode::reevaluate;
+    } else {
+      ctx.fail("/assessment/mode", "mode", "be one of auto, true_value, reevaluate", a.at("mode"),
+               did_you_mean(mode, modes));
+    }
+  }
+  return spec;
+}
+
+/// "report": options of `noisebench report` (targets, budgets; docs/reports.md).
+/// Only its shape is checked here; the report reads and checks its values.
+void check_report_shape(const Ctx& ctx, const json& doc) {
+  if (!doc.contains("report")) return;
+  const json& r = doc.at("report");
+  ctx.object(r, "/report", "report");
+  ctx.only(r, "/report", {"targets", "budgets"});
+  if (r.contains("targets")) {
+    ctx.object(r.at("targets"), "/report/targets", "targets");
+    ctx.only(r.at("targets"), "/report/targets", {"per_decade", "from", "to", "values"});
+  }
+}
+
+/// The size of the expansion, checked against the limits before any cell is made.
+void check_size(const Ctx& ctx, const Components& c, int runs) {
+  const MatrixLimits& limits = ctx.limits();
+  const double cell_count = combinations({c.problems.size(), c.noises.size(), c.optimizers.size()});
+  if (cell_count > static_cast<double>(limits.max_cells)) {
+    throw ConfigError(
+        fmt::format("{}: the matrix must expand to at most {} cells (--max-cells), got {:.0f} ({} "
+                    "problems x {} noise stacks x {} optimizers)",
+                    ctx.file(), limits.max_cells, cell_count, c.problems.size(), c.noises.size(), c.optimizers.size()));
+  }
+  if (cell_count * runs > static_cast<double>(limits.max_runs)) {
+    throw ConfigError(
+        fmt::format("{}: the matrix must expand to at most {} runs (--max-runs), got {:.0f} ({:.0f} "
+                    "cells x {} runs){}",
+                    ctx.file(), limits.max_runs, cell_count * runs, cell_count, runs, where("/runs", "")));
+  }
+}
+
+/// Each problem instantiated once (its own checks run); its facts, in order.
+std::vector<ProblemInfo> instantiate_problems(const Ctx& ctx, const Components& c, const Registry& registry,
+                                              const AssessmentSpec& assessment) {
+  std::vector<ProblemInfo> infos;
+  for (const auto& p : c.problems) {
+    try {
+      infos.push_back(registry.create_problem(p.plugin, p.params)->info());
+    } catch (const Error& err) {
+      throw ConfigError(fmt::format("{}: {}{}", ctx.file(), err.what(), where(p.pointer, "")));
+    }
+    const ProblemInfo& info = infos.back();
+    const bool true_mode = assessment.mode == AssessmentSpec::Mode::true_value;
+    if (true_mode && !info.has_true_value) {
+      throw ConfigError(
+          fmt::format("{}: assessment.mode must be auto or reevaluate for problem '{}', which has no "
+                      "noise-free value, got \"true_value\"{}",
+                      ctx.file(), p.label, where("/assessment/mode", "")));
+    }
+  }
+  return infos;
+}
+
+/// Each noise layer bound to each problem, each optimizer checked against each problem.
+void check_pairs(const Ctx& ctx, const Components& c, const Registry& registry, const std::vector<ProblemInfo>& infos) {
+  for (const auto& n : c.noises) {
+    for (const auto& layer : n.layers) {
+      for (std::size_t i = 0; i < c.problems.size(); ++i) {
+        try {
+          registry.create_noise(layer.plugin, layer.params)->bind(infos[i]);
+        } catch (const Error& err) {
+          throw ConfigError(fmt::format("{}: {} (with problem '{}'){}", ctx.file(), err.what(), c.problems[i].label,
+                                        where(layer.pointer, "")));
+        }
+      }
+    }
+  }
+  for (const auto& o : c.optimizers) {
+    std::unique_ptr<Optimizer> opt;
+    try {
+      opt = registry.create_optimizer(o.plugin, o.params);
+    } catch (const Error& err) {
+      throw ConfigError(fmt::format("{}: {}{}", ctx.file(), err.what(), where(o.pointer, "")));
+    }
+    for (std::size_t i = 0; i < c.problems.size(); ++i) {
+      try {
+        opt->check(infos[i]);
+      } catch (const Error& err) {
+        throw ConfigError(fmt::format("{}: {} cannot run on problem '{}': {}{}", ctx.file(), o.label,
+                                      c.problems[i].label, err.what(), where(o.pointer, "")));
+      }
+    }
+  }
+}
+
+/// The cells: problems x noise stacks x optimizers, the last fastest.
+std::vector<Cell> expand_cells(const Ctx& ctx, const Components& c, const std::optional<std::int64_t>& budget) {
+  std::vector<Cell> cells;
+  for_each_combination(
+      {c.problems.size(), c.noises.size(), c.optimizers.size()}, [&](const std::vector<std::size_t>& index) {
+        Cell cell;
+        cell.index = cells.size();
+        cell.problem = c.problems[index[0]];
+        cell.noise = c.noises[index[1]];
+        cell.optimizer = c.optimizers[index[2]];
+        const ComponentSpec& p = cell.problem;
+        const ComponentSpec& o = cell.optimizer;
+        const auto b = o.budget ? o.budget : (p.budget ? p.budget : budget);
+        if (!b) {
+          ctx.fail("/budget", "budget", "be given at the top level or on every problem or optimizer", nullptr);
+        }
+        cell.budget = *b;
+        cell.key = p.label + "|" + cell.noise.label + "|" + o.label;
+        cells.push_back(std::move(cell));
+      });
+  return cells;
 }
 
 }  // namespace
@@ -468,184 +706,15 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
             "report"});
   Matrix m;
   m.source = doc;
-  if (!doc.contains("name")) ctx.fail("/name", "name", "be given", nullptr);
-  m.name = ctx.string(doc.at("name"), "/name", "name", true);
-  {
-    // The default output directory is results/<name>: the name must be one path component.
-    bool safe = m.name.size() <= kMaxLabelLength && m.name != "." && m.name != "..";
-    for (const char c : m.name) {
-      safe = safe && c != '/' && c != '\\' && static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
-    }
-    if (!safe) {
-      ctx.fail("/name", "name",
-               fmt::format("be a file name of at most {} characters (no '/', '\\' or control characters, not . or "
-                           "..): it names the default output directory results/<name>",
-                           kMaxLabelLength),
-               doc.at("name"));
-    }
-  }
-  if (doc.contains("description"))
-    m.description = ctx.string(doc.at("description"), "/description", "description", false);
-  if (doc.contains("seed")) m.seed = static_cast<std::uint64_t>(ctx.integer(doc.at("seed"), "/seed", "seed", 0));
-  if (!doc.contains("runs")) ctx.fail("/runs", "runs", "be given (runs per cell)", nullptr);
-  m.runs = static_cast<int>(ctx.integer(doc.at("runs"), "/runs", "runs", 1, 1'000'000));
-  std::optional<std::int64_t> budget;
-  if (doc.contains("budget")) budget = parse_budget(ctx, doc.at("budget"), "/budget");
-
-  auto list = [&](const char* key, bool required) -> const json* {
-    const std::string at = std::string("/") + key;
-    if (!doc.contains(key)) {
-      if (required) ctx.fail(at, key, "be given (a non-empty array)", nullptr);
-      return nullptr;
-    }
-    const json& v = doc.at(key);
-    if (!v.is_array() || (required && v.empty())) ctx.fail(at, key, "be a non-empty array", v);
-    return &v;
-  };
-
-  std::vector<ComponentSpec> problems, optimizers;
-  std::vector<NoiseSpec> noises;
-  const json* ps = list("problems", true);
-  for (std::size_t i = 0; i < ps->size(); ++i) {
-    auto v = parse_entry(ctx, (*ps)[i], "/problems/" + std::to_string(i), ComponentKind::problem, registry, true);
-    problems.insert(problems.end(), v.begin(), v.end());
-  }
-  if (const json* ns = list("noise", false); ns != nullptr) {
-    for (std::size_t i = 0; i < ns->size(); ++i) {
-      auto v = parse_noise(ctx, (*ns)[i], "/noise/" + std::to_string(i), registry);
-      noises.insert(noises.end(), v.begin(), v.end());
-    }
-  }
-  if (noises.empty()) noises.push_back(NoiseSpec{{}, "none", "/noise"});
-  const json* os = list("optimizers", true);
-  for (std::size_t i = 0; i < os->size(); ++i) {
-    auto v = parse_entry(ctx, (*os)[i], "/optimizers/" + std::to_string(i), ComponentKind::optimizer, registry, true);
-    optimizers.insert(optimizers.end(), v.begin(), v.end());
-  }
-  unique_labels(ctx, problems, "problem");
-  unique_labels(ctx, noises, "noise");
-  unique_labels(ctx, optimizers, "optimizer");
-
-  if (doc.contains("assessment")) {
-    const json& a = doc.at("assessment");
-    ctx.object(a, "/assessment", "assessment");
-    ctx.only(a, "/assessment", {"mode", "selection_samples", "final_samples"});
-    if (a.contains("selection_samples")) {
-      m.assessment.selection_samples = static_cast<int>(
-          ctx.integer(a.at("selection_samples"), "/assessment/selection_samples", "selection_samples", 1, 100000));
-    }
-    if (a.contains("final_samples")) {
-      m.assessment.final_samples =
-          static_cast<int>(ctx.integer(a.at("final_samples"), "/assessment/final_samples", "final_samples", 1, 100000));
-    }
-    if (a.contains("mode")) {
-      const std::string mode = ctx.string(a.at("mode"), "/assessment/mode", "mode", true);
-      const std::vector<std::string> modes{"auto", "true_value", "reevaluate"};
-      if (mode == "auto") {
-        m.assessment.mode = AssessmentSpec::Mode::automatic;
-      } else if (mode == "true_value") {
-        m.assessment.mode = AssessmentSpec::Mode::true_value;
-      } else if (mode == "reevaluate") {
-        m.assessment.mode = AssessmentSpec::Mode::reevaluate;
-      } else {
-        ctx.fail("/assessment/mode", "mode", "be one of auto, true_value, reevaluate", a.at("mode"),
-                 did_you_mean(mode, modes));
-      }
-    }
-  }
-
-  // "report": options of `noisebench report` (targets, budgets; docs/reports.md).
-  // Only its shape is checked here; the report reads and checks its values.
-  if (doc.contains("report")) {
-    const json& r = doc.at("report");
-    ctx.object(r, "/report", "report");
-    ctx.only(r, "/report", {"targets", "budgets"});
-    if (r.contains("targets")) {
-      ctx.object(r.at("targets"), "/report/targets", "targets");
-      ctx.only(r.at("targets"), "/report/targets", {"per_decade", "from", "to", "values"});
-    }
-  }
-
-  // The size of the expansion before any cell is made.
-  const double cell_count = static_cast<double>(problems.size()) * static_cast<double>(noises.size()) *
-                            static_cast<double>(optimizers.size());
-  if (cell_count > static_cast<double>(limits.max_cells)) {
-    throw ConfigError(
-        fmt::format("{}: the matrix must expand to at most {} cells (--max-cells), got {:.0f} ({} "
-                    "problems x {} noise stacks x {} optimizers)",
-                    file, limits.max_cells, cell_count, problems.size(), noises.size(), optimizers.size()));
-  }
-  if (cell_count * m.runs > static_cast<double>(limits.max_runs)) {
-    throw ConfigError(
-        fmt::format("{}: the matrix must expand to at most {} runs (--max-runs), got {:.0f} ({:.0f} "
-                    "cells x {} runs){}",
-                    file, limits.max_runs, cell_count * m.runs, cell_count, m.runs, where("/runs", "")));
-  }
-
+  const std::optional<std::int64_t> budget = parse_header(ctx, doc, m);
+  const Components components = parse_components(ctx, doc, registry);
+  m.assessment = parse_assessment(ctx, doc);
+  check_report_shape(ctx, doc);
+  check_size(ctx, components, m.runs);
   // Instantiate every component once: its own checks run before any evaluation.
-  std::vector<ProblemInfo> infos;
-  for (const auto& p : problems) {
-    try {
-      infos.push_back(registry.create_problem(p.plugin, p.params)->info());
-    } catch (const Error& err) {
-      throw ConfigError(fmt::format("{}: {}{}", file, err.what(), where(p.pointer, "")));
-    }
-    const ProblemInfo& info = infos.back();
-    const bool true_mode = m.assessment.mode == AssessmentSpec::Mode::true_value;
-    if (true_mode && !info.has_true_value) {
-      throw ConfigError(
-          fmt::format("{}: assessment.mode must be auto or reevaluate for problem '{}', which has no "
-                      "noise-free value, got \"true_value\"{}",
-                      file, p.label, where("/assessment/mode", "")));
-    }
-  }
-  for (const auto& n : noises) {
-    for (const auto& layer : n.layers) {
-      for (std::size_t i = 0; i < problems.size(); ++i) {
-        try {
-          registry.create_noise(layer.plugin, layer.params)->bind(infos[i]);
-        } catch (const Error& err) {
-          throw ConfigError(fmt::format("{}: {} (with problem '{}'){}", file, err.what(), problems[i].label,
-                                        where(layer.pointer, "")));
-        }
-      }
-    }
-  }
-  for (const auto& o : optimizers) {
-    std::unique_ptr<Optimizer> opt;
-    try {
-      opt = registry.create_optimizer(o.plugin, o.params);
-    } catch (const Error& err) {
-      throw ConfigError(fmt::format("{}: {}{}", file, err.what(), where(o.pointer, "")));
-    }
-    for (std::size_t i = 0; i < problems.size(); ++i) {
-      try {
-        opt->check(infos[i]);
-      } catch (const Error& err) {
-        throw ConfigError(fmt::format("{}: {} cannot run on problem '{}': {}{}", file, o.label, problems[i].label,
-                                      err.what(), where(o.pointer, "")));
-      }
-    }
-  }
-
-  for (const auto& p : problems) {
-    for (const auto& n : noises) {
-      for (const auto& o : optimizers) {
-        Cell c;
-        c.index = m.cells.size();
-        c.problem = p;
-        c.noise = n;
-        c.optimizer = o;
-        const auto b = o.budget ? o.budget : (p.budget ? p.budget : budget);
-        if (!b) {
-          ctx.fail("/budget", "budget", "be given at the top level or on every problem or optimizer", nullptr);
-        }
-        c.budget = *b;
-        c.key = p.label + "|" + n.label + "|" + o.label;
-        m.cells.push_back(std::move(c));
-      }
-    }
-  }
+  const std::vector<ProblemInfo> infos = instantiate_problems(ctx, components, registry, m.assessment);
+  check_pairs(ctx, components, registry, infos);
+  m.cells = expand_cells(ctx, components, budget);
   return m;
 }
 
