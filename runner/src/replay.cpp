@@ -40,13 +40,7 @@ void add_replay_command(CLI::App& app, Globals& g) {
   cmd->add_flag("--skip-bad", o->skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&g, o] {
     const fs::path dir(o->results);
-    if (!fs::is_regular_file(dir / "cells.json")) {
-      throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
-    }
-    const auto doc = read_json_file(dir / "cells.json");
-    if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
-      throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", (dir / "cells.json").string()));
-    }
+    const auto doc = ResultsStore::read_cells(dir);
     const auto& cells = doc.at("cells");
     if (o->cell >= cells.size()) {
       throw ConfigError(fmt::format("replay: --cell must be < {}, got {}", cells.size(), o->cell));

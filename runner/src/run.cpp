@@ -22,7 +22,6 @@
 
 #include <chrono>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 
 namespace fs = std::filesystem;
@@ -118,11 +117,7 @@ void conclude(const RunOptions& o, Globals& g, const Registry& registry, const M
     any_failed = any_failed || r.status != "ok";
     r.recommendation = {};
   }
-  {
-    std::ifstream in(out / "cells.json");
-    const json cells = json::parse(in);
-    std::cout << reports::summary_table(reports::summarize(cells, runs));
-  }
+  std::cout << reports::summary_table(reports::summarize(ResultsStore::read_cells(out), runs));
   runs = {};
   // --report (begin): the same report as `noisebench report OUT`.
   if (o.report) {
