@@ -456,9 +456,9 @@ void write_anytime(AnytimeContent& a, const fs::path& report_dir, const FigureOp
                     fmt::join(skipped, ", ")));
   }
   for (const auto& t : a.tables) {
-    write_text(report_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));
-    write_text(report_dir / "tables" / (t.id + ".tex"), to_latex(t));
-    write_text(report_dir / "tables" / (t.id + ".csv"), t.csv);
+    write_file_atomically(report_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));
+    write_file_atomically(report_dir / "tables" / (t.id + ".tex"), to_latex(t));
+    write_file_atomically(report_dir / "tables" / (t.id + ".csv"), t.csv);
   }
   for (const auto& g : a.groups) {
     bool any = false;

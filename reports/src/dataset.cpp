@@ -38,6 +38,17 @@ json read_optional_json(const fs::path& file) {
   }
 }
 
+/// A JSON part of the store, null when absent or unreadable.
+json read_optional_part(const fs::path& dir, StorePart part) {
+  std::error_code ec;
+  if (!fs::is_regular_file(store_path(dir, part), ec)) return nullptr;
+  try {
+    return ResultsStore::read_document(dir, part);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 void add_swept(CellInfo& c, const std::string& role, const json& swept) {
   if (!swept.is_object()) return;
   for (const auto& [k, v] : swept.items()) c.swept[role + "." + k] = v;
@@ -98,7 +109,7 @@ void find_extras(ResultsData& d) {
     const fs::path rel = fs::relative(it->path(), d.dir, ec);
     const std::string first = rel.begin() != rel.end() ? rel.begin()->string() : std::string();
     // A report or an export written into the store is output, not input.
-    if (it->is_directory() && (first == "report" || first.rfind("export", 0) == 0 || first == "traces")) {
+    if (it->is_directory() && (first == "report" || first.rfind("export", 0) == 0 || ResultsStore::is_part(rel))) {
       it.disable_recursion_pending();
       continue;
     }
@@ -107,7 +118,7 @@ void find_extras(ResultsData& d) {
   std::sort(files.begin(), files.end());
   for (const auto& rel : files) {
     const std::string name = rel.filename().string();
-    if (rel == "matrix.json" || rel == "manifest.json" || rel == "cells.json") continue;
+    if (ResultsStore::is_part(rel)) continue;
     const bool trajectory_name = name.size() > 16 && name.ends_with(".trajectory.json");
     const bool in_trajectories = rel.begin()->string() == "trajectories";
     const json doc = read_optional_json(d.dir / rel);
@@ -231,80 +242,104 @@ std::vector<const RunRecord*> ResultsData::runs_of(std::size_t cell) const {
 }
 
 std::vector<TracePoint> ResultsData::trace(const RunRecord& run) const {
-  if (run.trace.empty()) return {};
-  std::error_code ec;
-  const fs::path file = dir / run.trace;
-  if (!fs::is_regular_file(file, ec)) return {};
-  return parse_trace(slurp(file));
+  const auto csv = ResultsStore::read_trace(dir, run);
+  return csv ? parse_trace(*csv) : std::vector<TracePoint>{};
 }
+
+namespace {
+
+/// One cell of cells.json, before its problem's facts are known.
+CellInfo cell_info(const json& c) {
+  CellInfo ci;
+  ci.index = c.at("cell").get<std::size_t>();
+  ci.problem = c.at("problem").at("label").get<std::string>();
+  ci.noise = c.at("noise").at("label").get<std::string>();
+  ci.optimizer = c.at("optimizer").at("label").get<std::string>();
+  ci.problem_plugin = c.at("problem").value("plugin", "");
+  ci.optimizer_plugin = c.at("optimizer").value("plugin", "");
+  ci.problem_params = c.at("problem").value("params", json::object());
+  ci.optimizer_params = c.at("optimizer").value("params", json::object());
+  ci.budget = c.value("budget", std::int64_t{0});
+  add_swept(ci, "problem", c.at("problem").value("swept", json::object()));
+  const json layers = c.at("noise").value("layers", json::array());
+  for (const auto& l : layers) {
+    // One layer: "noise.sigma"; a stack: "noise.<plugin>.sigma" to keep the layers apart.
+    add_swept(ci, layers.size() > 1 ? "noise." + l.value("plugin", std::string("layer")) : "noise",
+              l.value("swept", json::object()));
+  }
+  add_swept(ci, "optimizer", c.at("optimizer").value("swept", json::object()));
+  if (ci.problem_params.contains("dimension") && ci.problem_params["dimension"].is_number_integer()) {
+    ci.dimension = ci.problem_params["dimension"].get<int>();
+  }
+  return ci;
+}
+
+/// Learns each problem's sense, dimension and optimum by instantiating it once
+/// (per plugin and parameters); the problems that could not be are named in `unavailable`.
+class ProblemFacts {
+ public:
+  explicit ProblemFacts(const Registry* registry) : registry_(registry) {}
+
+  void fill(CellInfo& ci) {
+    const std::string key = ci.problem_plugin + "\n" + ci.problem_params.dump();
+    if (auto it = known_.find(key); it != known_.end()) {
+      apply(ci, it->second);
+    } else if (registry_ && registry_->find(ci.problem_plugin)) {
+      try {
+        const auto p = registry_->create_problem(ci.problem_plugin, ci.problem_params);
+        const ProblemInfo info = p->info();
+        apply(ci, info);
+        known_[key] = info;
+      } catch (const std::exception& e) {
+        unavailable_.push_back(fmt::format("{} ({})", ci.problem, e.what()));
+      }
+    } else {
+      unavailable_.push_back(ci.problem + " (plugin " + ci.problem_plugin + " not loaded)");
+    }
+  }
+
+  /// One note per problem whose sense is unknown.
+  void add_notes(std::vector<std::string>& notes) {
+    std::sort(unavailable_.begin(), unavailable_.end());
+    unavailable_.erase(std::unique(unavailable_.begin(), unavailable_.end()), unavailable_.end());
+    for (const auto& u : unavailable_) notes.push_back("sense of problem " + u + " unknown: taken as minimised");
+  }
+
+ private:
+  static void apply(CellInfo& ci, const ProblemInfo& info) {
+    ci.sense = info.sense;
+    ci.dimension = info.dimension;
+    ci.optimum = info.optimum;
+    ci.has_true_value = info.has_true_value;
+    ci.sense_known = true;
+  }
+
+  const Registry* registry_;
+  std::map<std::string, ProblemInfo> known_;  // plugin + params -> the problem's facts
+  std::vector<std::string> unavailable_;
+};
+
+}  // namespace
 
 ResultsData load_results(const fs::path& dir, const Registry* registry, bool skip_bad) {
   ResultsData d;
   d.dir = dir;
-  const json cells = read_optional_json(dir / "cells.json");
+  const json cells = read_optional_part(dir, StorePart::cells);
   if (!cells.is_object() || !cells.contains("cells")) {
-    throw ConfigError(fmt::format("{}: must be a results directory (cells.json missing or unreadable)", dir.string()));
+    throw ConfigError(fmt::format("{}: must be a results directory ({} missing or unreadable)", dir.string(),
+                                  store_part_name(StorePart::cells)));
   }
-  d.matrix = read_optional_json(dir / "matrix.json");
-  d.manifest = read_optional_json(dir / "manifest.json");
+  d.matrix = read_optional_part(dir, StorePart::matrix);
+  d.manifest = read_optional_part(dir, StorePart::manifest);
   d.runs_expected = cells.value("runs", 0);
-
-  std::map<std::string, ProblemInfo> known;  // plugin + params -> the problem's facts
-  std::vector<std::string> unavailable;
+  ProblemFacts facts(registry);
   for (const auto& c : cells.at("cells")) {
-    CellInfo ci;
-    ci.index = c.at("cell").get<std::size_t>();
-    ci.problem = c.at("problem").at("label").get<std::string>();
-    ci.noise = c.at("noise").at("label").get<std::string>();
-    ci.optimizer = c.at("optimizer").at("label").get<std::string>();
-    ci.problem_plugin = c.at("problem").value("plugin", "");
-    ci.optimizer_plugin = c.at("optimizer").value("plugin", "");
-    ci.problem_params = c.at("problem").value("params", json::object());
-    ci.optimizer_params = c.at("optimizer").value("params", json::object());
-    ci.budget = c.value("budget", std::int64_t{0});
-    add_swept(ci, "problem", c.at("problem").value("swept", json::object()));
-    const json layers = c.at("noise").value("layers", json::array());
-    for (const auto& l : layers) {
-      // One layer: "noise.sigma"; a stack: "noise.<plugin>.sigma" to keep the layers apart.
-      add_swept(ci, layers.size() > 1 ? "noise." + l.value("plugin", std::string("layer")) : "noise",
-                l.value("swept", json::object()));
-    }
-    add_swept(ci, "optimizer", c.at("optimizer").value("swept", json::object()));
-    if (ci.problem_params.contains("dimension") && ci.problem_params["dimension"].is_number_integer()) {
-      ci.dimension = ci.problem_params["dimension"].get<int>();
-    }
-
-    const std::string key = ci.problem_plugin + "\n" + ci.problem_params.dump();
-    if (auto it = known.find(key); it != known.end()) {
-      ci.sense = it->second.sense;
-      ci.dimension = it->second.dimension;
-      ci.optimum = it->second.optimum;
-      ci.has_true_value = it->second.has_true_value;
-      ci.sense_known = true;
-    } else if (registry && registry->find(ci.problem_plugin)) {
-      try {
-        const auto p = registry->create_problem(ci.problem_plugin, ci.problem_params);
-        const ProblemInfo info = p->info();
-        ci.sense = info.sense;
-        ci.dimension = info.dimension;
-        ci.optimum = info.optimum;
-        ci.has_true_value = info.has_true_value;
-        ci.sense_known = true;
-        known[key] = info;
-      } catch (const std::exception& e) {
-        unavailable.push_back(fmt::format("{} ({})", ci.problem, e.what()));
-      }
-    } else {
-      unavailable.push_back(ci.problem + " (plugin " + ci.problem_plugin + " not loaded)");
-    }
+    CellInfo ci = cell_info(c);
+    facts.fill(ci);
     d.cells.push_back(std::move(ci));
   }
   std::sort(d.cells.begin(), d.cells.end(), [](const CellInfo& a, const CellInfo& b) { return a.index < b.index; });
-  std::sort(unavailable.begin(), unavailable.end());
-  unavailable.erase(std::unique(unavailable.begin(), unavailable.end()), unavailable.end());
-  for (const auto& u : unavailable) {
-    d.notes.push_back("sense of problem " + u + " unknown: taken as minimised");
-  }
+  facts.add_notes(d.notes);
   d.runs = ResultsStore::read_runs(dir, {skip_bad, &d.notes, true});
   find_extras(d);
   return d;

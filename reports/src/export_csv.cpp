@@ -68,8 +68,8 @@ std::vector<fs::path> export_csv(const ResultsData& data, const fs::path& out) {
                             number_or_empty(p.population_mean), number_or_empty(p.positions_mean));
     }
   }
-  detail::write_text(out / "runs.csv", runs);
-  detail::write_text(out / "traces.csv", traces);
+  write_file_atomically(out / "runs.csv", runs);
+  write_file_atomically(out / "traces.csv", traces);
   return {"runs.csv", "traces.csv"};
 }
 

@@ -18,10 +18,12 @@
 // - Only successful runs are exported.
 #include "text.hpp"
 
+#include <noisebench/error.hpp>
 #include <noisebench/reports/export.hpp>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -76,27 +78,87 @@ std::string dat_block(const ResultsData& data, const RunRecord& r, const CellInf
   return s;
 }
 
-}  // namespace
-
-std::vector<fs::path> export_iohprofiler(const ResultsData& data, const fs::path& out) {
+/// One function per (problem, noise) of the store, numbered from 1 in matrix order.
+std::vector<Function> ioh_functions(const ResultsData& data) {
   std::vector<Function> functions;
-  auto function_of = [&](const CellInfo& c) -> const Function& {
-    for (const auto& f : functions) {
-      if (f.problem == c.problem && f.noise == c.noise) return f;
-    }
+  for (const auto& c : data.cells) {
+    const bool known = std::any_of(functions.begin(), functions.end(),
+                                   [&](const Function& f) { return f.problem == c.problem && f.noise == c.noise; });
+    if (known) continue;
     Function f;
     f.id = static_cast<int>(functions.size()) + 1;
     f.problem = c.problem;
     f.noise = c.noise;
     f.name = detail::slug(c.noise == "none" ? c.problem : c.problem + "_" + c.noise);
     functions.push_back(f);
-    return functions.back();
-  };
-  for (const auto& c : data.cells) function_of(c);
+  }
+  return functions;
+}
 
-  // (algorithm folder, function id) -> JSON meta file; dimension -> scenario index.
+const Function& function_of(const std::vector<Function>& functions, const CellInfo& c) {
+  for (const auto& f : functions) {
+    if (f.problem == c.problem && f.noise == c.noise) return f;
+  }
+  throw Error(fmt::format("export: no function for problem {} under noise {}", c.problem, c.noise));
+}
+
+/// The JSON meta file of one algorithm folder and function, before its scenarios.
+json ioh_meta(const CellInfo& c, const Function& f) {
+  return {{"version", kIohFormatVersion},
+          {"suite", "noisebench"},
+          {"function_id", f.id},
+          {"function_name", f.name},
+          {"maximization", c.sense == Sense::maximize},
+          {"algorithm", {{"name", c.optimizer}, {"info", c.optimizer_plugin + " " + c.optimizer_params.dump()}}},
+          {"experiment_attributes",
+           json::array({{{"problem", c.problem}}, {{"noise", c.noise}}, {{"problem_plugin", c.problem_plugin}}})},
+          {"run_attributes", json::array({"assessed_value"})},
+          {"attributes", json::array({"evaluations", "raw_y"})},
+          {"scenarios", json::array()}};
+}
+
+/// The export's contents: (algorithm folder, function id) -> JSON meta file, and -> dimension -> .dat text.
+struct IohFiles {
   std::map<std::pair<std::string, int>, json> metas;
   std::map<std::pair<std::string, int>, std::map<int, std::string>> dats;
+};
+
+/// Adds the successful runs of one cell to its meta file's scenario and its .dat text.
+void add_cell(const ResultsData& data, const CellInfo& c, const Function& f, const std::string& folder,
+              IohFiles& files) {
+  const auto key = std::make_pair(folder, f.id);
+  json& meta = files.metas[key];
+  if (meta.is_null()) meta = ioh_meta(c, f);
+  const int dim = c.dimension;
+  const std::string dat = fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", f.id, f.name, f.id, dim);
+  json* scenario = nullptr;
+  for (auto& s : meta["scenarios"]) {
+    if (s["dimension"] == dim) scenario = &s;
+  }
+  if (!scenario) {
+    meta["scenarios"].push_back({{"dimension", dim}, {"path", dat}, {"runs", json::array()}});
+    scenario = &meta["scenarios"].back();
+  }
+  std::string& text = files.dats[key][dim];
+  for (const RunRecord* r : data.runs_of(c.index)) {
+    if (r->status != "ok" || !std::isfinite(r->value)) continue;
+    double final_y = NAN;
+    text += dat_block(data, *r, c, final_y);
+    (*scenario)["runs"].push_back({{"instance", 1},
+                                   {"evals", r->evaluations},
+                                   {"best",
+                                    {{"evals", r->evaluations},
+                                     {"y", std::isfinite(final_y) ? json(final_y) : json(nullptr)},
+                                     {"x", r->recommendation}}},
+                                   {"assessed_value", r->value}});
+  }
+}
+
+}  // namespace
+
+std::vector<fs::path> export_iohprofiler(const ResultsData& data, const fs::path& out) {
+  const std::vector<Function> functions = ioh_functions(data);
+  IohFiles contents;
   std::map<std::string, std::string> folder_of;  // optimizer label -> folder
   std::map<std::string, int> folder_uses;
   for (const auto& c : data.cells) {
@@ -105,59 +167,19 @@ std::vector<fs::path> export_iohprofiler(const ResultsData& data, const fs::path
       if (const int k = folder_uses[folder]++; k > 0) folder += fmt::format("_{}", k + 1);
       folder_of[c.optimizer] = folder;
     }
-    const std::string& folder = folder_of[c.optimizer];
-    const Function& f = function_of(c);
-    const auto key = std::make_pair(folder, f.id);
-    json& meta = metas[key];
-    if (meta.is_null()) {
-      meta = {{"version", kIohFormatVersion},
-              {"suite", "noisebench"},
-              {"function_id", f.id},
-              {"function_name", f.name},
-              {"maximization", c.sense == Sense::maximize},
-              {"algorithm", {{"name", c.optimizer}, {"info", c.optimizer_plugin + " " + c.optimizer_params.dump()}}},
-              {"experiment_attributes",
-               json::array({{{"problem", c.problem}}, {{"noise", c.noise}}, {{"problem_plugin", c.problem_plugin}}})},
-              {"run_attributes", json::array({"assessed_value"})},
-              {"attributes", json::array({"evaluations", "raw_y"})},
-              {"scenarios", json::array()}};
-    }
-    const int dim = c.dimension;
-    const std::string dat = fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", f.id, f.name, f.id, dim);
-    json* scenario = nullptr;
-    for (auto& s : meta["scenarios"]) {
-      if (s["dimension"] == dim) scenario = &s;
-    }
-    if (!scenario) {
-      meta["scenarios"].push_back({{"dimension", dim}, {"path", dat}, {"runs", json::array()}});
-      scenario = &meta["scenarios"].back();
-    }
-    std::string& text = dats[key][dim];
-    for (const RunRecord* r : data.runs_of(c.index)) {
-      if (r->status != "ok" || !std::isfinite(r->value)) continue;
-      double final_y = NAN;
-      text += dat_block(data, *r, c, final_y);
-      (*scenario)["runs"].push_back({{"instance", 1},
-                                     {"evals", r->evaluations},
-                                     {"best",
-                                      {{"evals", r->evaluations},
-                                       {"y", std::isfinite(final_y) ? json(final_y) : json(nullptr)},
-                                       {"x", r->recommendation}}},
-                                     {"assessed_value", r->value}});
-    }
+    add_cell(data, c, function_of(functions, c), folder_of[c.optimizer], contents);
   }
-
   std::vector<fs::path> files;
-  for (const auto& [key, meta] : metas) {
+  for (const auto& [key, meta] : contents.metas) {
     const auto& [folder, id] = key;
     const fs::path json_file =
         fs::path(folder) / fmt::format("IOHprofiler_f{}_{}.json", id, meta["function_name"].get<std::string>());
-    detail::write_text(out / json_file, meta.dump(1, '\t') + "\n");
+    write_file_atomically(out / json_file, meta.dump(1, '\t') + "\n");
     files.push_back(json_file);
-    for (const auto& [dim, text] : dats[key]) {
+    for (const auto& [dim, text] : contents.dats[key]) {
       const fs::path dat = fs::path(folder) / fmt::format("data_f{}_{}/IOHprofiler_f{}_DIM{}.dat", id,
                                                           meta["function_name"].get<std::string>(), id, dim);
-      detail::write_text(out / dat, text);
+      write_file_atomically(out / dat, text);
       files.push_back(dat);
     }
   }

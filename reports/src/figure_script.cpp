@@ -42,7 +42,7 @@ Figure write_plot(const std::filesystem::path& report_dir, const PlotSpec& spec,
   f.script = std::filesystem::path("figures") / (spec.id + ".gp");
   f.svg = std::filesystem::path("figures") / (spec.id + ".svg");
   f.png = std::filesystem::path("figures") / (spec.id + ".png");
-  write_text(report_dir / f.data, data);
+  write_file_atomically(report_dir / f.data, data);
 
   const std::string data_name = gp_quote(spec.id + ".dat");
   std::string s = fmt::format(
@@ -72,7 +72,7 @@ Figure write_plot(const std::filesystem::path& report_dir, const PlotSpec& spec,
   s += fmt::format("set terminal {} size {},{} noenhanced font 'Helvetica,10' background rgb 'white'\n", png_terminal,
                    options.width, options.height);
   s += fmt::format("set output {}\nreplot\nunset output\n", gp_quote(spec.id + ".png"));
-  write_text(report_dir / f.script, s);
+  write_file_atomically(report_dir / f.script, s);
   return f;
 }
 

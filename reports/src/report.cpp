@@ -57,20 +57,10 @@ AnytimeOptions resolve_anytime_options(const nlohmann::json& matrix, const std::
   return a;
 }
 
-ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir, const Registry* registry,
-                           const ReportOptions& options) {
-  const ResultsData data = load_results(results_dir, registry, options.skip_bad);
-  const AnytimeOptions anytime_options =
-      resolve_anytime_options(data.matrix, (results_dir / "matrix.json").string(), options.anytime);
-  const unsigned threads =
-      options.threads > 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
-  detail::ReportContent c;
-  c.data = &data;
-  c.notes = data.notes;
-  c.tables = build_tables(data, options.rows, options.alpha);
-  c.ranks = build_ranks(c.tables);
-  c.timing = timing_rows(data);
+namespace {
 
+/// The failed runs (not ok, or no finite value) and the cells missing successful runs.
+void sort_runs(const ResultsData& data, detail::ReportContent& c) {
   for (const auto& r : data.runs) {
     if (r.status == "ok" && std::isfinite(r.value))
       ++c.runs_ok;
@@ -85,22 +75,28 @@ ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir,
     }
     if (ic.ok < ic.expected) c.incomplete.push_back(ic);
   }
+}
 
-  fs::create_directories(out_dir);
+/// tables/: each table as Markdown, LaTeX and CSV, the ranks, the failures and the timing.
+void write_tables(const detail::ReportContent& c, const fs::path& out_dir) {
   for (const auto& t : c.tables) {
-    detail::write_text(out_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));
-    detail::write_text(out_dir / "tables" / (t.id + ".tex"), to_latex(t));
-    detail::write_text(out_dir / "tables" / (t.id + ".csv"), to_csv(t));
+    write_file_atomically(out_dir / "tables" / (t.id + ".md"), "## " + t.title + "\n\n" + to_markdown(t));
+    write_file_atomically(out_dir / "tables" / (t.id + ".tex"), to_latex(t));
+    write_file_atomically(out_dir / "tables" / (t.id + ".csv"), to_csv(t));
   }
-  detail::write_text(out_dir / "tables" / "ranks.md", to_markdown(c.ranks));
-  detail::write_text(out_dir / "tables" / "ranks.tex", to_latex(c.ranks));
-  detail::write_text(out_dir / "tables" / "ranks.csv", to_csv(c.ranks));
-  detail::write_text(out_dir / "tables" / "failures.csv", failures_csv(c.failures));
+  write_file_atomically(out_dir / "tables" / "ranks.md", to_markdown(c.ranks));
+  write_file_atomically(out_dir / "tables" / "ranks.tex", to_latex(c.ranks));
+  write_file_atomically(out_dir / "tables" / "ranks.csv", to_csv(c.ranks));
+  write_file_atomically(out_dir / "tables" / "failures.csv", failures_csv(c.failures));
   if (!c.timing.empty()) {
-    detail::write_text(out_dir / "tables" / "timing.md", timing_markdown(c.timing));
-    detail::write_text(out_dir / "tables" / "timing.csv", timing_csv(c.timing));
+    write_file_atomically(out_dir / "tables" / "timing.md", timing_markdown(c.timing));
+    write_file_atomically(out_dir / "tables" / "timing.csv", timing_csv(c.timing));
   }
+}
 
+/// figures/ and the anytime views, every figure rendered together at the end.
+void write_all_figures(const ResultsData& data, const AnytimeOptions& anytime_options, const ReportOptions& options,
+                       unsigned threads, const fs::path& out_dir, detail::ReportContent& c) {
   FigureOptions deferred = options.figures;
   deferred.render = false;  // all figures are rendered together below
   deferred.png_terminal = detail::png_terminal(options.figures);
@@ -112,9 +108,30 @@ ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir,
     c.figures.insert(c.figures.end(), c.anytime.figures.begin(), c.anytime.figures.end());
   }
   if (options.figures.render) detail::render_figures(c.figures, out_dir, options.figures, c.notes);
+}
 
-  detail::write_text(out_dir / "index.html", detail::render_html(c));
-  detail::write_text(out_dir / "report.md", detail::render_markdown(c));
+}  // namespace
+
+ReportSummary write_report(const fs::path& results_dir, const fs::path& out_dir, const Registry* registry,
+                           const ReportOptions& options) {
+  const ResultsData data = load_results(results_dir, registry, options.skip_bad);
+  const AnytimeOptions anytime_options =
+      resolve_anytime_options(data.matrix, store_path(results_dir, StorePart::matrix).string(), options.anytime);
+  const unsigned threads =
+      options.threads > 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  detail::ReportContent c;
+  c.data = &data;
+  c.notes = data.notes;
+  c.tables = build_tables(data, options.rows, options.alpha);
+  c.ranks = build_ranks(c.tables);
+  c.timing = timing_rows(data);
+  sort_runs(data, c);
+
+  fs::create_directories(out_dir);
+  write_tables(c, out_dir);
+  write_all_figures(data, anytime_options, options, threads, out_dir, c);
+  write_file_atomically(out_dir / "index.html", detail::render_html(c));
+  write_file_atomically(out_dir / "report.md", detail::render_markdown(c));
 
   ReportSummary s;
   s.dir = out_dir;

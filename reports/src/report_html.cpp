@@ -158,9 +158,8 @@ std::string anytime_markdown(const ReportContent& c) {
   return s;
 }
 
-}  // namespace
-
-std::string render_html(const ReportContent& c) {
+/// The page's head, title, description, provenance table and contents line.
+std::string html_head(const ReportContent& c) {
   const ResultsData& d = *c.data;
   const std::string name = d.matrix.is_object() ? d.matrix.value("name", std::string("matrix")) : "matrix";
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
@@ -181,13 +180,17 @@ std::string render_html(const ReportContent& c) {
        "<a href=\"#fixed-budget\">fixed budget</a>";
   if (!c.timing.empty()) s += " <a href=\"#timing\">timing</a>";
   s += " <a href=\"#failures\">failed runs</a> &middot; <a href=\"report.md\">report.md</a></p>\n";
+  return s;
+}
 
+/// The notes (when there are any), the tables and the average ranks.
+std::string html_notes_and_tables(const ReportContent& c) {
+  std::string s;
   if (!c.notes.empty()) {
     s += "<h2 id=\"notes\">Notes</h2>\n<ul>\n";
     for (const auto& n : c.notes) s += "<li>" + html_escape(n) + "</li>\n";
     s += "</ul>\n";
   }
-
   s += "<h2 id=\"tables\">Tables</h2>\n";
   if (c.tables.empty()) s += "<p>No cells.</p>\n";
   for (const auto& t : c.tables) {
@@ -195,9 +198,14 @@ std::string render_html(const ReportContent& c) {
          file_links_html(t.id);
   }
   s += "<h2 id=\"ranks\">Average ranks</h2>\n" + to_html(c.ranks) + file_links_html("ranks");
+  return s;
+}
 
-  s += "<h2 id=\"figures\">Figures</h2>\n<p class=\"note\">Each figure's data (.dat) and gnuplot script (.gp) are in "
-       "figures/; edit a script and run <code>gnuplot NAME.gp</code> there to restyle it.</p>\n";
+/// The figures, by kind.
+std::string html_figures(const ReportContent& c) {
+  std::string s =
+      "<h2 id=\"figures\">Figures</h2>\n<p class=\"note\">Each figure's data (.dat) and gnuplot script (.gp) are in "
+      "figures/; edit a script and run <code>gnuplot NAME.gp</code> there to restyle it.</p>\n";
   if (c.figures.empty()) s += "<p>No figures (no traces recorded).</p>\n";
   for (const char* kind : kKinds) {
     bool header = false;
@@ -208,16 +216,20 @@ std::string render_html(const ReportContent& c) {
       s += figure_html(f);
     }
   }
+  return s;
+}
 
-  s += anytime_html(c);
-
-  if (!c.timing.empty()) {
-    s += "<h2 id=\"timing\">Timing</h2>\n" + timing_html(c.timing) +
+/// The timing table, when there is one.
+std::string html_timing(const ReportContent& c) {
+  if (c.timing.empty()) return "";
+  return "<h2 id=\"timing\">Timing</h2>\n" + timing_html(c.timing) +
          "<p class=\"links\">Also as <a href=\"tables/timing.md\">Markdown</a> <a "
          "href=\"tables/timing.csv\">CSV</a></p>\n";
-  }
+}
 
-  s += "<h2 id=\"failures\">Failed runs</h2>\n";
+/// The failed runs and the cells missing successful runs.
+std::string html_failures(const ReportContent& c) {
+  std::string s = "<h2 id=\"failures\">Failed runs</h2>\n";
   if (c.failures.empty()) {
     s += "<p>None.</p>\n";
   } else {
@@ -247,8 +259,14 @@ std::string render_html(const ReportContent& c) {
     }
     s += "</tbody>\n</table>\n";
   }
-  s += "<p class=\"note\">Written by noisebench report.</p>\n</body>\n</html>\n";
   return s;
+}
+
+}  // namespace
+
+std::string render_html(const ReportContent& c) {
+  return html_head(c) + html_notes_and_tables(c) + html_figures(c) + anytime_html(c) + html_timing(c) +
+         html_failures(c) + "<p class=\"note\">Written by noisebench report.</p>\n</body>\n</html>\n";
 }
 
 std::string render_markdown(const ReportContent& c) {

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 
 namespace noisebench::reports::detail {
 
@@ -116,15 +115,6 @@ std::string num(double v, int digits) {
 std::string full(double v) {
   if (std::isnan(v)) return "nan";
   return fmt::format("{:.10g}", v);
-}
-
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::error_code ec;
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw Error(fmt::format("{}: cannot write", file.string()));
 }
 
 }  // namespace noisebench::reports::detail

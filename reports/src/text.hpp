@@ -1,5 +1,8 @@
-// Small text helpers shared by the report writers (internal header).
+// Small text helpers shared by the report writers (internal header). The
+// writers write each file with noisebench::write_file_atomically (results.hpp).
 #pragma once
+
+#include <noisebench/results.hpp>
 
 #include <filesystem>
 #include <string>
@@ -26,8 +29,5 @@ std::string num(double v, int digits = 4);
 
 /// Full precision for data files ("nan" for NaN, as gnuplot reads it).
 std::string full(double v);
-
-/// Writes `text` to `file`, creating its directory; throws Error on failure.
-void write_text(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace noisebench::reports::detail
