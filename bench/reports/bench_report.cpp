@@ -13,6 +13,7 @@
 // cores) and ratio_to_goal = measured seconds / 30 (below 1: goal met).
 #include <noisebench/loader.hpp>
 #include <noisebench/reports/report.hpp>
+#include <noisebench/results.hpp>
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -21,7 +22,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <iostream>
 #include <random>
 #include <unistd.h>
@@ -41,58 +41,66 @@ const char* const kOptimizers[] = {"PSO", "PSOmin", "PSOavg", "GA", "RS"};
 
 std::size_t g_runs = 0, g_rows = 0;
 
+/// One cell of the store's cells.json.
+json cell_document(int cell, const char* problem, const std::string& label, int d, const char* noise, int o) {
+  json layers = json::array();
+  if (std::string(noise) != "none")
+    layers.push_back({{"plugin", "gaussian"}, {"label", noise}, {"params", {{"sigma", 1.0}}}});
+  return {{"cell", cell},
+          {"budget", 20 * kIterations},
+          {"problem",
+           {{"plugin", problem}, {"label", label}, {"params", {{"dimension", d}, {"lower", -5.12}, {"upper", 5.12}}}}},
+          {"noise", {{"label", noise}, {"layers", layers}}},
+          {"optimizer", {{"plugin", "pso"}, {"label", kOptimizers[o]}, {"params", json::object()}}}};
+}
+
+/// A decreasing trace of one run; its last noise-free value in `f`.
+std::string trace_csv(std::mt19937_64& g, int d, int o, double& f) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::string text = "iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
+  f = 50.0 * d * (1 + u(g));
+  const double rate = 0.01 + 0.05 * u(g) / (1 + o);
+  for (int i = 0; i < kIterations; ++i) {
+    f *= std::exp(-rate * u(g) * 2);
+    const double believed = f - std::fabs(u(g) - 0.5);
+    text += fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", i, 20 * (i + 1), f, believed, f * 1.5, u(g));
+  }
+  return text;
+}
+
+/// The store, written through the results store's writer.
 fs::path make_store() {
   const fs::path dir = fs::temp_directory_path() / fmt::format("noisebench-bench-report-{}", ::getpid());
   fs::remove_all(dir);
-  fs::create_directories(dir / "traces");
+  noisebench::StoreWriter store(dir, "bench_report");
+  store.begin();
   json cells = json::array();
-  std::ofstream runs(dir / "runs.jsonl");
   std::mt19937_64 g(2005);
-  std::uniform_real_distribution<double> u(0, 1);
   int cell = 0;
   for (const char* problem : kProblems) {
     for (const int d : kDimensions) {
       for (const char* noise : kNoises) {
         for (int o = 0; o < 5; ++o) {
           const std::string label = fmt::format("{} d={}", problem, d);
-          json layers = json::array();
-          if (std::string(noise) != "none")
-            layers.push_back({{"plugin", "gaussian"}, {"label", noise}, {"params", {{"sigma", 1.0}}}});
-          cells.push_back({{"cell", cell},
-                           {"budget", 20 * kIterations},
-                           {"problem",
-                            {{"plugin", problem},
-                             {"label", label},
-                             {"params", {{"dimension", d}, {"lower", -5.12}, {"upper", 5.12}}}}},
-                           {"noise", {{"label", noise}, {"layers", layers}}},
-                           {"optimizer", {{"plugin", "pso"}, {"label", kOptimizers[o]}, {"params", json::object()}}}});
+          cells.push_back(cell_document(cell, problem, label, d, noise, o));
           for (int r = 0; r < kRunsPerCell; ++r) {
-            const std::string trace = fmt::format("traces/cell{:04}_run{:03}.csv", cell, r);
-            std::string text = "iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
-            double f = 50.0 * d * (1 + u(g));
-            const double rate = 0.01 + 0.05 * u(g) / (1 + o);
-            for (int i = 0; i < kIterations; ++i) {
-              f *= std::exp(-rate * u(g) * 2);
-              const double believed = f - std::fabs(u(g) - 0.5);
-              text +=
-                  fmt::format("{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", i, 20 * (i + 1), f, believed, f * 1.5, u(g));
-            }
-            std::ofstream(dir / trace) << text;
-            runs << json{{"cell", cell},
-                         {"problem", label},
-                         {"noise", noise},
-                         {"optimizer", kOptimizers[o]},
-                         {"run", r},
-                         {"seed", r},
-                         {"status", "ok"},
-                         {"evaluations", 20 * kIterations},
-                         {"budget", 20 * kIterations},
-                         {"iterations", kIterations},
-                         {"value", f},
-                         {"believed", f},
-                         {"trace", trace}}
-                        .dump()
-                 << "\n";
+            double f = 0;
+            const std::string trace = store.write_trace(cell, r, trace_csv(g, d, o, f));
+            store.add_line(json{
+                {"cell", cell},
+                {"problem", label},
+                {"noise", noise},
+                {"optimizer", kOptimizers[o]},
+                {"run", r},
+                {"seed", r},
+                {"status", "ok"},
+                {"evaluations", 20 * kIterations},
+                {"budget", 20 * kIterations},
+                {"iterations", kIterations},
+                {"value", f},
+                {"believed", f},
+                {"trace",
+                 trace}}.dump());
             ++g_runs;
             g_rows += kIterations;
           }
@@ -101,8 +109,8 @@ fs::path make_store() {
       }
     }
   }
-  std::ofstream(dir / "cells.json") << json{{"runs", kRunsPerCell}, {"cells", cells}}.dump();
-  std::ofstream(dir / "matrix.json") << json{{"name", "bench-report"}, {"runs", kRunsPerCell}}.dump();
+  store.finish(json{{"name", "bench-report"}, {"runs", kRunsPerCell}}, json{{"runs", kRunsPerCell}, {"cells", cells}},
+               json::object());
   return dir;
 }
 
