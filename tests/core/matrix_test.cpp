@@ -345,3 +345,28 @@ TEST(Matrix, FilesThatAreNotJsonDocumentsGetAOneLineError) {
   EXPECT_EQ(message(dir.path()), dir.path().string() + ": must be a JSON file, got a directory");
   EXPECT_EQ(message("/dev/zero"), "/dev/zero: must be a JSON file of at most 64 MiB, got more");
 }
+
+TEST(Matrix, EveryProductVariesItsLastListFastest) {
+  json d = base();
+  d["problems"] = json::parse(R"([{"plugin": "sphere", "label": "p", "sweep": {"dimension": [2, 3], "upper": [1, 2]}},
+                                  {"plugin": "rastrigin", "params": {"dimension": 2}}])");
+  d["noise"] = json::parse(R"([[{"plugin": "gaussian", "label": "a", "sweep": {"sigma": [1, 2]}},
+                                {"plugin": "gaussian", "label": "b", "sweep": {"sigma": [3, 4]}}]])");
+  d["optimizers"] = json::parse(R"([{"label": "RS", "plugin": "random_search"},
+                                     {"label": "RS2", "plugin": "random_search"}])");
+  const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+  // 5 problems (2 x 2 swept, and one) x 4 noise stacks (2 x 2 layers) x 2 optimizers.
+  ASSERT_EQ(m.cells.size(), 5u * 4u * 2u);
+  std::vector<std::string> problems, noises;
+  for (std::size_t i = 0; i < m.cells.size(); ++i) {
+    EXPECT_EQ(m.cells[i].index, i);
+    EXPECT_EQ(m.cells[i].optimizer.label, i % 2 == 0 ? "RS" : "RS2") << i;
+    if (i % 8 == 0) problems.push_back(m.cells[i].problem.label);
+    if (i < 8 && i % 2 == 0) noises.push_back(m.cells[i].noise.label);
+  }
+  EXPECT_EQ(problems, (std::vector<std::string>{"p(dimension=2,upper=1)", "p(dimension=2,upper=2)",
+                                                "p(dimension=3,upper=1)", "p(dimension=3,upper=2)", "rastrigin"}));
+  EXPECT_EQ(noises, (std::vector<std::string>{"a(sigma=1)+b(sigma=3)", "a(sigma=1)+b(sigma=4)", "a(sigma=2)+b(sigma=3)",
+                                              "a(sigma=2)+b(sigma=4)"}));
+  EXPECT_EQ(m.cells[9].key, "p(dimension=2,upper=2)|a(sigma=1)+b(sigma=3)|RS2");
+}
