@@ -20,7 +20,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <fstream>
 #include <iostream>
 
 namespace fs = std::filesystem;
@@ -79,11 +78,7 @@ int conclude(const RunOptions& o, const Globals& g, const Registry& registry, co
     any_failed = any_failed || r.status != "ok";
     r.recommendation = {};
   }
-  {
-    std::ifstream in(out / "cells.json");
-    const json cells = json::parse(in);
-    std::cout << reports::summary_table(reports::summarize(cells, runs));
-  }
+  std::cout << reports::summary_table(reports::summarize(ResultsStore::read_cells(out), runs));
   runs = {};
   // --report (begin): the same report as `noisebench report OUT`.
   if (o.report) {
