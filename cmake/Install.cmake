@@ -3,13 +3,14 @@
 #   bin/noisebench                         the runner (finds the plugins below)
 #   lib/libnoisebench.so.*                 the SDK library
 #   lib/noisebench/plugins/*.so            the bundled plugins
-#   include/noisebench/*.hpp               the SDK headers
+#   include/noisebench/*.hpp, plugin/*.hpp the SDK headers (core/CMakeLists.txt lists
+#                                          them; the host's headers are not installed)
 #   lib/cmake/noisebench/                  find_package(noisebench): noisebench::sdk
 #                                          and noisebench_add_plugin()
 #   share/doc/noisebench/writing-plugins.md
 #
-# The core library, the runner and the plugins carry their own install()
-# rules; this file writes the CMake package around the exported core target.
+# The SDK library, the runner and the plugins carry their own install()
+# rules; this file writes the CMake package around the exported SDK target.
 include_guard(GLOBAL)
 include(CMakePackageConfigHelpers)
 

@@ -22,6 +22,8 @@ trap cleanup EXIT
 fail() { echo "out_of_tree: $*" >&2; exit 1; }
 
 prefix=$tmp/prefix
+gen_args=()
+[[ -n "$generator" ]] && gen_args=(-G "$generator")
 example_build=$tmp/example
 echo "== install $build -> $prefix"
 "$cmake" --install "$build" --prefix "$prefix" >"$tmp/install.log" 2>&1 ||
@@ -32,6 +34,12 @@ for f in bin/noisebench include/noisebench/plugin.hpp lib/cmake/noisebench/noise
   [[ -e "$prefix/$f" ]] || fail "the install has no $f"
 done
 ls "$prefix"/lib/libnoisebench.so.* >/dev/null 2>&1 || fail "the install has no versioned libnoisebench.so.*"
+# The SDK alone: the host's headers (loader, matrix, results, the budgeted
+# objective, assessment, execution) and its library are not installed.
+for h in assessment evaluation execute loader matrix results; do
+  [[ ! -e "$prefix/include/noisebench/$h.hpp" ]] || fail "the install has the host header include/noisebench/$h.hpp"
+done
+[[ -z $(ls "$prefix"/lib/*noisebench_core* 2>/dev/null) ]] || fail "the install has the host library"
 [[ -n $(ls "$prefix"/lib/noisebench/plugins/*.so 2>/dev/null) ]] || fail "the install has no bundled plugins"
 
 # The installed runner finds the bundled plugins by itself: no flag, no variable.
@@ -41,9 +49,28 @@ for c in sphere gaussian random_search; do
 $listed"
 done
 
+echo "== every installed header compiles against the installed SDK alone"
+# One translation unit including every installed header: an SDK header that
+# needed a host header (not installed) would fail here.
+headers=$tmp/headers
+mkdir -p "$headers"
+{
+  echo 'cmake_minimum_required(VERSION 3.25)'
+  echo 'project(noisebench_sdk_headers LANGUAGES CXX)'
+  echo 'find_package(noisebench REQUIRED)'
+  echo 'add_library(sdk_headers OBJECT all.cpp)'
+  echo 'target_link_libraries(sdk_headers PRIVATE noisebench::sdk)'
+  echo 'if(TARGET noisebench::core)'
+  echo '  message(FATAL_ERROR "the installed package defines the host target noisebench::core")'
+  echo 'endif()'
+} >"$headers/CMakeLists.txt"
+(cd "$prefix/include" && find noisebench -name '*.hpp' | sort | sed 's/.*/#include <&>/') >"$headers/all.cpp"
+grep -q 'noisebench/plugin/entry.hpp' "$headers/all.cpp" || fail "the install has no include/noisebench/plugin/entry.hpp"
+"$cmake" -S "$headers" -B "$headers/build" "${gen_args[@]}" -DCMAKE_PREFIX_PATH="$prefix" \
+  >"$tmp/headers.log" 2>&1 && "$cmake" --build "$headers/build" >>"$tmp/headers.log" 2>&1 ||
+  { cat "$tmp/headers.log" >&2; fail "the installed SDK headers do not compile on their own"; }
+
 echo "== configure and build examples/third_party_plugin against the install"
-gen_args=()
-[[ -n "$generator" ]] && gen_args=(-G "$generator")
 # Only the staged prefix: the source and build trees must not be needed.
 "$cmake" -S "$source/examples/third_party_plugin" -B "$example_build" "${gen_args[@]}" \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_INSTALL_PREFIX="$tmp/user" \
