@@ -34,6 +34,31 @@ class LoadedLibrary {
   const noisebench_descriptor* descriptor_;
 };
 
+/// One component of a loaded library: what a host wrapper needs to create,
+/// call and destroy its port. Keeps the library loaded.
+class Registry::Binding {
+ public:
+  Binding(std::shared_ptr<const LoadedLibrary> library, const noisebench_component* component, ComponentKind kind,
+          std::string name)
+      : library_(std::move(library)), component_(component), kind_(kind), name_(std::move(name)) {}
+
+  ComponentKind kind() const noexcept { return kind_; }
+  const std::string& name() const noexcept { return name_; }
+
+  /// "optimizer 'nlopt'": the one prefix of every message about this component.
+  std::string subject() const { return fmt::format("{} '{}'", to_string(kind_), name_); }
+
+  /// A new port for resolved parameters; throws the type the plugin's create reported.
+  void* create(const json& params) const;
+  void destroy(void* port) const noexcept { component_->destroy(component_->context, port); }
+
+ private:
+  std::shared_ptr<const LoadedLibrary> library_;
+  const noisebench_component* component_;
+  ComponentKind kind_;
+  std::string name_;
+};
+
 namespace {
 
 std::string rebuild_hint(const fs::path& file) {
@@ -41,81 +66,112 @@ std::string rebuild_hint(const fs::path& file) {
                      kAbiVersion, NOISEBENCH_TOOLCHAIN);
 }
 
-[[noreturn]] void port_failed(const ComponentInfo& info, const char* what, const PortStatus& st) {
-  throw EvaluationError(fmt::format("{} '{}': {} failed: {}", to_string(info.kind), info.name, what, st.message));
+/// Throws the error.hpp type `code` names, with `message`; `internal` (an
+/// exception of another type, or a code this host does not know) becomes
+/// `fallback`, the type the failing call implies.
+[[noreturn]] void throw_as(ErrorCode code, ErrorCode fallback, const std::string& message) {
+  switch (code == ErrorCode::parameter || code == ErrorCode::configuration || code == ErrorCode::evaluation
+              ? code
+              : fallback) {
+    case ErrorCode::parameter:
+      throw ParameterError(message);
+    case ErrorCode::configuration:
+      throw ConfigError(message);
+    default:
+      throw EvaluationError(message);
+  }
+}
+
+using BindingPtr = std::shared_ptr<const Registry::Binding>;
+
+/// A port call that failed while running: "<kind> '<name>': <call> failed: <message>".
+[[noreturn]] void call_failed(const BindingPtr& b, const char* call, const PortStatus& st) {
+  throw_as(st.code, ErrorCode::evaluation, fmt::format("{}: {} failed: {}", b->subject(), call, st.message));
+}
+
+/// A component that refused its setup (check, bind): "<kind> '<name>': <message>".
+[[noreturn]] void refused(const BindingPtr& b, const PortStatus& st) {
+  throw_as(st.code, ErrorCode::configuration, fmt::format("{}: {}", b->subject(), st.message));
 }
 
 // Host wrappers: the author-facing interfaces implemented over a plugin port.
-// Each keeps the library loaded and rethrows a port failure as EvaluationError.
+// Each keeps the library loaded and rethrows a port failure as its own type.
 
 class HostProblem final : public Problem {
  public:
-  HostProblem(const ComponentInfo& info, ProblemPort* port) : info_(info), port_(port) {}
-  ~HostProblem() override { info_.raw->destroy(info_.raw->context, port_); }
+  HostProblem(BindingPtr binding, ProblemPort* port) : binding_(std::move(binding)), port_(port) {}
+  ~HostProblem() override { binding_->destroy(port_); }
   ProblemInfo info() const override {
     ProblemInfo out;
-    if (auto st = port_->info(out); !st.ok) port_failed(info_, "info", st);
+    if (auto st = port_->info(out); !st.ok()) call_failed(binding_, "info", st);
     return out;
   }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) override {
-    if (auto st = port_->evaluate(x, out, rng); !st.ok) port_failed(info_, "evaluate", st);
+    if (auto st = port_->evaluate(x, out, rng); !st.ok()) call_failed(binding_, "evaluate", st);
   }
   void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
-    if (auto st = port_->evaluate_true(x, out); !st.ok) port_failed(info_, "evaluate_true", st);
+    if (auto st = port_->evaluate_true(x, out); !st.ok()) call_failed(binding_, "evaluate_true", st);
   }
   void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override {
-    if (auto st = port_->record(x, rng, path); !st.ok) port_failed(info_, "record", st);
+    if (auto st = port_->record(x, rng, path); !st.ok()) call_failed(binding_, "record", st);
   }
   bool neighbourhood(NeighbourhoodGraph& out) const override {
     bool published = false;
-    if (auto st = port_->neighbourhood(out, published); !st.ok) port_failed(info_, "neighbourhood", st);
+    if (auto st = port_->neighbourhood(out, published); !st.ok()) call_failed(binding_, "neighbourhood", st);
     return published;
   }
 
  private:
-  ComponentInfo info_;
+  BindingPtr binding_;
   ProblemPort* port_;
 };
 
 class HostNoise final : public NoiseModel {
  public:
-  HostNoise(const ComponentInfo& info, NoisePort* port) : info_(info), port_(port) {}
-  ~HostNoise() override { info_.raw->destroy(info_.raw->context, port_); }
+  HostNoise(BindingPtr binding, NoisePort* port) : binding_(std::move(binding)), port_(port) {}
+  ~HostNoise() override { binding_->destroy(port_); }
   void bind(const ProblemInfo& problem) override {
-    if (auto st = port_->bind(problem); !st.ok) {
-      throw ConfigError(fmt::format("noise '{}': {}", info_.name, st.message));
-    }
+    if (auto st = port_->bind(problem); !st.ok()) refused(binding_, st);
   }
   void apply(const CandidatesRef& x, ValuesRef values, Rng& rng) override {
-    if (auto st = port_->apply(x, values, rng); !st.ok) port_failed(info_, "apply", st);
+    if (auto st = port_->apply(x, values, rng); !st.ok()) call_failed(binding_, "apply", st);
   }
 
  private:
-  ComponentInfo info_;
+  BindingPtr binding_;
   NoisePort* port_;
 };
 
 class HostOptimizer final : public Optimizer {
  public:
-  HostOptimizer(const ComponentInfo& info, OptimizerPort* port) : info_(info), port_(port) {}
-  ~HostOptimizer() override { info_.raw->destroy(info_.raw->context, port_); }
+  HostOptimizer(BindingPtr binding, OptimizerPort* port) : binding_(std::move(binding)), port_(port) {}
+  ~HostOptimizer() override { binding_->destroy(port_); }
   void check(const ProblemInfo& problem) const override {
-    if (auto st = port_->check(problem); !st.ok) {
-      throw ConfigError(fmt::format("optimizer '{}': {}", info_.name, st.message));
-    }
+    if (auto st = port_->check(problem); !st.ok()) refused(binding_, st);
   }
   OptimizerResult run(Objective& objective, RunContext& context) override {
     OptimizerResult out;
-    if (auto st = port_->run(objective, context, out); !st.ok) port_failed(info_, "run", st);
+    if (auto st = port_->run(objective, context, out); !st.ok()) call_failed(binding_, "run", st);
     return out;
   }
 
  private:
-  ComponentInfo info_;
+  BindingPtr binding_;
   OptimizerPort* port_;
 };
 
 }  // namespace
+
+void* Registry::Binding::create(const json& params) const {
+  char error[2048] = {0};
+  auto code = static_cast<std::uint32_t>(ErrorCode::none);
+  void* port = component_->create(component_->context, params.dump().c_str(), &code, error, sizeof error);
+  if (port != nullptr) return port;
+  // The plugin's own message names its subject (the schema's shape,
+  // "<component>: <field> must ..."): passed on as it is.
+  throw_as(static_cast<ErrorCode>(code), ErrorCode::configuration,
+           error[0] != '\0' ? std::string(error) : fmt::format("{}: create failed without a message", subject()));
+}
 
 Registry::Registry() = default;
 Registry::~Registry() = default;
@@ -239,8 +295,8 @@ void Registry::load_library(const fs::path& file) {
     throw PluginLoadError(fmt::format("{}: the plugin could not describe itself: {}", path.string(), d->error));
   }
 
-  auto handle = std::make_shared<LoadedLibrary>(std::move(lib), d);
-  std::vector<ComponentInfo> found;
+  auto handle = std::make_shared<const LoadedLibrary>(std::move(lib), d);
+  std::vector<Entry> found;
   for (std::uint32_t i = 0; i < d->component_count; ++i) {
     const noisebench_component& c = d->components[i];
     ComponentInfo info;
@@ -259,22 +315,21 @@ void Registry::load_library(const fs::path& file) {
     }
     info.library = path;
     info.library_sdk_version = d->sdk_version;
-    info.handle = handle;
-    info.raw = &c;
     if (const auto* other = find(info.name); other != nullptr) {
       throw PluginLoadError(fmt::format("duplicate component name '{}': provided by {} and by {}", info.name,
                                         other->library.string(), path.string()));
     }
     for (const auto& f : found) {
-      if (f.name == info.name) {
+      if (f.info.name == info.name) {
         throw PluginLoadError(
             fmt::format("duplicate component name '{}': provided twice by {}", info.name, path.string()));
       }
     }
-    found.push_back(std::move(info));
+    auto binding = std::make_shared<const Binding>(handle, &c, info.kind, info.name);
+    found.push_back({std::move(info), std::move(binding)});
   }
   for (auto& f : found) {
-    std::string name = f.name;
+    std::string name = f.info.name;
     components_.emplace(std::move(name), std::move(f));
   }
   libraries_.push_back(path);
@@ -282,23 +337,25 @@ void Registry::load_library(const fs::path& file) {
 
 const ComponentInfo* Registry::find(std::string_view name) const noexcept {
   auto it = components_.find(name);
-  return it == components_.end() ? nullptr : &it->second;
+  return it == components_.end() ? nullptr : &it->second.info;
 }
 
-const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) const {
-  const ComponentInfo* c = find(name);
-  if (c != nullptr && c->kind == kind) return *c;
-  if (c != nullptr) {
-    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name, to_string(c->kind),
-                                  to_string(kind)));
+const Registry::Entry& Registry::entry(std::string_view name, ComponentKind kind) const {
+  auto it = components_.find(name);
+  if (it != components_.end() && it->second.info.kind == kind) return it->second;
+  if (it != components_.end()) {
+    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name,
+                                  to_string(it->second.info.kind), to_string(kind)));
   }
   throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), name, did_you_mean(name, names(kind))));
 }
 
+const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) const { return entry(name, kind).info; }
+
 std::vector<const ComponentInfo*> Registry::components(std::optional<ComponentKind> kind) const {
   std::vector<const ComponentInfo*> out;
-  for (const auto& [name, info] : components_) {
-    if (!kind || info.kind == *kind) out.push_back(&info);
+  for (const auto& [name, e] : components_) {
+    if (!kind || e.info.kind == *kind) out.push_back(&e.info);
   }
   std::stable_sort(out.begin(), out.end(), [](const ComponentInfo* a, const ComponentInfo* b) {
     return static_cast<int>(a->kind) < static_cast<int>(b->kind);
@@ -308,38 +365,27 @@ std::vector<const ComponentInfo*> Registry::components(std::optional<ComponentKi
 
 std::vector<std::string> Registry::names(ComponentKind kind) const {
   std::vector<std::string> out;
-  for (const auto& [name, info] : components_) {
-    if (info.kind == kind) out.push_back(name);
+  for (const auto& [name, e] : components_) {
+    if (e.info.kind == kind) out.push_back(name);
   }
   return out;
 }
 
 std::vector<fs::path> Registry::libraries() const { return libraries_; }
 
-void* Registry::create_port(const ComponentInfo& info, const json& params) const {
-  char error[2048] = {0};
-  void* port = info.raw->create(info.raw->context, params.dump().c_str(), error, sizeof error);
-  if (port == nullptr) {
-    throw ConfigError(error[0] != '\0'
-                          ? std::string(error)
-                          : fmt::format("{} '{}': create failed without a message", to_string(info.kind), info.name));
-  }
-  return port;
-}
-
 std::unique_ptr<Problem> Registry::create_problem(std::string_view name, const json& params) const {
-  const auto& info = get(name, ComponentKind::problem);
-  return std::make_unique<HostProblem>(info, static_cast<ProblemPort*>(create_port(info, params)));
+  const auto& e = entry(name, ComponentKind::problem);
+  return std::make_unique<HostProblem>(e.binding, static_cast<ProblemPort*>(e.binding->create(params)));
 }
 
 std::unique_ptr<NoiseModel> Registry::create_noise(std::string_view name, const json& params) const {
-  const auto& info = get(name, ComponentKind::noise);
-  return std::make_unique<HostNoise>(info, static_cast<NoisePort*>(create_port(info, params)));
+  const auto& e = entry(name, ComponentKind::noise);
+  return std::make_unique<HostNoise>(e.binding, static_cast<NoisePort*>(e.binding->create(params)));
 }
 
 std::unique_ptr<Optimizer> Registry::create_optimizer(std::string_view name, const json& params) const {
-  const auto& info = get(name, ComponentKind::optimizer);
-  return std::make_unique<HostOptimizer>(info, static_cast<OptimizerPort*>(create_port(info, params)));
+  const auto& e = entry(name, ComponentKind::optimizer);
+  return std::make_unique<HostOptimizer>(e.binding, static_cast<OptimizerPort*>(e.binding->create(params)));
 }
 
 std::unique_ptr<Problem> Registry::make_problem(std::string_view name, const json& given) const {

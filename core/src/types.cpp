@@ -17,4 +17,20 @@ const char* to_string(ComponentKind kind) noexcept {
   return "unknown";
 }
 
+const char* to_string(ErrorCode code) noexcept {
+  switch (code) {
+    case ErrorCode::none:
+      return "none";
+    case ErrorCode::parameter:
+      return "parameter";
+    case ErrorCode::configuration:
+      return "configuration";
+    case ErrorCode::evaluation:
+      return "evaluation";
+    case ErrorCode::internal:
+      return "internal";
+  }
+  return "unknown";
+}
+
 }  // namespace noisebench

@@ -1,7 +1,10 @@
 // Fails when a header that is part of the plugin ABI changes without a bump
 // of kAbiVersion. The lock file records, for the current ABI version, a hash
 // of those headers with comments and white space removed (so documentation
-// edits do not count). After a real ABI change: bump kAbiVersion in
+// edits do not count). The headers are those whose types or code cross the
+// boundary: the component interfaces and the types they pass, the ports and
+// the C descriptor, the plugin side (plugin.hpp and plugin/), and the error
+// types the shims classify. After a real ABI change: bump kAbiVersion in
 // core/include/noisebench/version.hpp and write the new hash this test prints
 // into tests/core/abi.lock.
 #include <noisebench/rng.hpp>
@@ -15,9 +18,11 @@
 
 namespace {
 
-const char* const kAbiHeaders[] = {"aggregation.hpp", "neighbourhood.hpp", "noise.hpp",  "objective.hpp",
-                                   "optimizer.hpp",   "params.hpp",        "plugin.hpp", "ports.hpp",
-                                   "problem.hpp",     "rng.hpp",           "types.hpp"};
+const char* const kAbiHeaders[] = {
+    "aggregation.hpp",    "error.hpp",        "neighbourhood.hpp", "noise.hpp",
+    "objective.hpp",      "optimizer.hpp",    "params.hpp",        "plugin.hpp",
+    "plugin/builder.hpp", "plugin/entry.hpp", "plugin/shims.hpp",  "plugin/toolchain.hpp",
+    "ports.hpp",          "problem.hpp",      "rng.hpp",           "types.hpp"};
 
 /// The header without comments and white space.
 std::string normalise(const std::string& text) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <typeinfo>
+
 #include "test_support.hpp"
 
 using namespace noisebench;
@@ -77,7 +80,7 @@ TEST(Loader, ExceptionsInPluginsBecomeTypedErrors) {
     p->evaluate(wrong, f, rng);
     FAIL();
   } catch (const EvaluationError& e) {
-    EXPECT_STREQ(e.what(), "problem 'sphere': evaluate failed: sphere: candidates have 2 rows, expected dimension 3");
+    EXPECT_STREQ(e.what(), "problem 'sphere': evaluate failed: candidates have 2 rows, expected dimension 3");
   }
 }
 
@@ -180,4 +183,111 @@ TEST(Loader, ComponentsKeepTheirLibraryLoaded) {
   Eigen::VectorXd f(1);
   p->evaluate_true(x, f);
   EXPECT_EQ(f[0], 0.0);
+}
+
+// A plugin's ParameterError, ConfigError and EvaluationError reach the host as
+// the same type, wherever they are thrown; anything else becomes the type the
+// call implies. The host adds the component's name once.
+namespace {
+
+const Registry& error_kinds() {
+  static const std::unique_ptr<Registry> reg = [] {
+    auto r = std::make_unique<Registry>();
+    r->load_library(fixture("error_kinds"));
+    return r;
+  }();
+  return *reg;
+}
+
+nlohmann::json throwing(const char* kind, const char* where) { return {{"throw", kind}, {"where", where}}; }
+
+/// Calls f and returns the message of what it throws, failing unless that is
+/// exactly an E (not a type derived from it: a ConfigError must not come
+/// back as a ParameterError, nor the reverse).
+template <class E, class F>
+std::string caught(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    EXPECT_TRUE(typeid(e) == typeid(E)) << "threw " << typeid(e).name() << " instead of " << typeid(E).name() << ": "
+                                        << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
+}
+
+}  // namespace
+
+TEST(LoaderErrors, CreateKeepsTheKindAndThePluginsMessage) {
+  const auto& reg = error_kinds();
+  const auto create = [&](const char* kind) {
+    return [&reg, kind] { reg.make_problem("error_kinds_problem", throwing(kind, "create")); };
+  };
+  EXPECT_EQ(caught<ParameterError>(create("parameter")), "thrown in create as parameter");
+  EXPECT_EQ(caught<ConfigError>(create("configuration")), "thrown in create as configuration");
+  EXPECT_EQ(caught<EvaluationError>(create("evaluation")), "thrown in create as evaluation");
+  // Any other exception: a create failure is a configuration error.
+  EXPECT_EQ(caught<ConfigError>(create("other")), "thrown in create as other");
+}
+
+TEST(LoaderErrors, EvaluateAndRunKeepTheKindWithOnePrefix) {
+  const auto& reg = error_kinds();
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(1, 1);
+  Eigen::VectorXd f(1);
+  Rng rng(1);
+  const auto evaluate = [&](const char* kind) {
+    auto p = reg.make_problem("error_kinds_problem", throwing(kind, "evaluate"));
+    return [p = std::shared_ptr<Problem>(std::move(p)), &x, &f, &rng] { p->evaluate(x, f, rng); };
+  };
+  EXPECT_EQ(caught<ParameterError>(evaluate("parameter")),
+            "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as parameter");
+  EXPECT_EQ(caught<ConfigError>(evaluate("configuration")),
+            "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as configuration");
+  EXPECT_EQ(caught<EvaluationError>(evaluate("evaluation")),
+            "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as evaluation");
+  // Any other exception while evaluating fails the run: an EvaluationError.
+  EXPECT_EQ(caught<EvaluationError>(evaluate("other")),
+            "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as other");
+
+  NullObserver observer;
+  RunContext ctx{rng, rng, observer};
+  const auto run = [&](const char* kind) {
+    auto o = std::shared_ptr<Optimizer>(reg.make_optimizer("error_kinds_optimizer", throwing(kind, "evaluate")));
+    return [o, &ctx] {
+      struct Nothing final : Objective {
+        ProblemInfo i;
+        const ProblemInfo& info() const noexcept override { return i; }
+        std::int64_t budget() const noexcept override { return 0; }
+        std::int64_t used() const noexcept override { return 0; }
+        bool stopped() const noexcept override { return true; }
+        EvalResult evaluate(const CandidatesRef&, ValuesRef) noexcept override { return {}; }
+      } objective;
+      o->run(objective, ctx);
+    };
+  };
+  EXPECT_EQ(caught<ParameterError>(run("parameter")),
+            "optimizer 'error_kinds_optimizer': run failed: thrown in evaluate as parameter");
+  EXPECT_EQ(caught<EvaluationError>(run("evaluation")),
+            "optimizer 'error_kinds_optimizer': run failed: thrown in evaluate as evaluation");
+  EXPECT_EQ(caught<EvaluationError>(run("other")),
+            "optimizer 'error_kinds_optimizer': run failed: thrown in evaluate as other");
+}
+
+TEST(LoaderErrors, CheckKeepsTheKindWithOnePrefix) {
+  const auto& reg = error_kinds();
+  ProblemInfo info;
+  info.dimension = 1;
+  const auto check = [&](const char* kind) {
+    auto o = std::shared_ptr<Optimizer>(reg.make_optimizer("error_kinds_optimizer", throwing(kind, "check")));
+    return [o, &info] { o->check(info); };
+  };
+  EXPECT_EQ(caught<ParameterError>(check("parameter")),
+            "optimizer 'error_kinds_optimizer': thrown in check as parameter");
+  EXPECT_EQ(caught<ConfigError>(check("configuration")),
+            "optimizer 'error_kinds_optimizer': thrown in check as configuration");
+  EXPECT_EQ(caught<EvaluationError>(check("evaluation")),
+            "optimizer 'error_kinds_optimizer': thrown in check as evaluation");
+  // Any other exception: a refusal of the setup, a ConfigError.
+  EXPECT_EQ(caught<ConfigError>(check("other")), "optimizer 'error_kinds_optimizer': thrown in check as other");
 }

@@ -6,8 +6,12 @@
 /// calling anything else in the library, and indexes the components by
 /// name. Creating a component returns the author-facing interface (Problem,
 /// NoiseModel, Optimizer) implemented by a host wrapper around the plugin's
-/// port: it rethrows a port's failure as EvaluationError and keeps the
-/// library loaded for as long as the object lives.
+/// port: it rethrows a port's failure as the error type the plugin threw
+/// (ParameterError, ConfigError, EvaluationError; anything else as the type
+/// the call implies), its message prefixed once with the component
+/// ("optimizer 'nlopt': ..."), and keeps the library loaded for as long as
+/// the object lives. The C descriptors and library handles stay inside the
+/// registry: ComponentInfo is plain data.
 ///
 /// Search path, in order: `--plugin-dir` directories, the directories of
 /// NOISEBENCH_PLUGIN_PATH (colon-separated), then `<exe>/../lib/noisebench/plugins`
@@ -38,8 +42,6 @@
 
 namespace noisebench {
 
-class LoadedLibrary;  // a Boost.DLL library and its checked descriptor
-
 /// A component as the registry knows it (no instance).
 struct ComponentInfo {
   ComponentKind kind = ComponentKind::problem;
@@ -47,10 +49,8 @@ struct ComponentInfo {
   std::string version;
   std::string description;
   Schema schema;
-  std::filesystem::path library;          ///< file it came from
-  std::string library_sdk_version;        ///< SDK the library was built with
-  std::shared_ptr<LoadedLibrary> handle;  ///< keeps the library loaded
-  const noisebench_component* raw = nullptr;
+  std::filesystem::path library;    ///< file it came from
+  std::string library_sdk_version;  ///< SDK the library was built with
 };
 
 /// The toolchain tag of the host build (compare NOISEBENCH_TOOLCHAIN in plugin.hpp).
@@ -108,9 +108,17 @@ class Registry {
   std::unique_ptr<NoiseModel> make_noise(std::string_view name, const nlohmann::json& given = nullptr) const;
   std::unique_ptr<Optimizer> make_optimizer(std::string_view name, const nlohmann::json& given = nullptr) const;
 
+  /// The loaded library and the C component behind one ComponentInfo.
+  /// Opaque: defined and used only inside the registry's implementation.
+  class Binding;
+
  private:
-  void* create_port(const ComponentInfo& info, const nlohmann::json& params) const;
-  std::map<std::string, ComponentInfo, std::less<>> components_;
+  struct Entry {
+    ComponentInfo info;
+    std::shared_ptr<const Binding> binding;
+  };
+  const Entry& entry(std::string_view name, ComponentKind kind) const;
+  std::map<std::string, Entry, std::less<>> components_;
   std::vector<std::filesystem::path> libraries_;
 };
 

@@ -4,10 +4,12 @@
 /// Part of the plugin ABI (see version.hpp: change it, bump kAbiVersion).
 /// A plugin's `create` returns a *port*: an object of the plugin whose
 /// methods are all `noexcept` and report failure as a `PortStatus`. The ports
-/// are implemented by the shims in plugin.hpp, which wrap an author's
+/// are implemented by the shims in plugin/shims.hpp, which wrap an author's
 /// Problem / NoiseModel / Optimizer and catch every exception; the host wraps
 /// a port back into the author-facing interface and rethrows a typed error
-/// (loader.hpp). No exception ever unwinds across the boundary.
+/// of the same kind (loader.hpp): every status carries an ErrorCode saying
+/// which of error.hpp's types the plugin threw. No exception ever unwinds
+/// across the boundary.
 ///
 /// The descriptor is a plain C struct whose first member is the ABI version,
 /// so that the loader can refuse a mismatch before touching anything else.
@@ -30,10 +32,23 @@ enum class ComponentKind : std::uint32_t { problem = 1, noise = 2, optimizer = 3
 /// "problem", "noise", "optimizer".
 const char* to_string(ComponentKind kind) noexcept;
 
-/// Success or a message, returned by every port method.
+/// What kind of error a plugin reported; the host rethrows the matching type.
+enum class ErrorCode : std::uint32_t {
+  none = 0,           ///< success
+  parameter = 1,      ///< ParameterError
+  configuration = 2,  ///< ConfigError (other than ParameterError)
+  evaluation = 3,     ///< EvaluationError
+  internal = 4,       ///< any other exception (the host picks the type the call implies)
+};
+
+/// "parameter", "configuration", "evaluation", "internal", "none".
+const char* to_string(ErrorCode code) noexcept;
+
+/// Success, or the kind and message of a failure; returned by every port method.
 struct PortStatus {
-  bool ok = true;
+  ErrorCode code = ErrorCode::none;
   std::string message;
+  bool ok() const noexcept { return code == ErrorCode::none; }
 };
 
 /// The problem side of the boundary.
@@ -75,10 +90,11 @@ class OptimizerPort {
 extern "C" {
 
 /// Factory of one component. Returns the port (a ProblemPort*, NoisePort* or
-/// OptimizerPort* as void*) or null with a message in `error` (NUL-terminated,
-/// at most `error_size` bytes).
-/// `context` is the component's own `context` field.
-typedef void* (*noisebench_create_fn)(void* context, const char* params_json, char* error, std::size_t error_size);
+/// OptimizerPort* as void*) or null with a noisebench::ErrorCode in
+/// `error_code` and a message in `error` (NUL-terminated, at most
+/// `error_size` bytes). `context` is the component's own `context` field.
+typedef void* (*noisebench_create_fn)(void* context, const char* params_json, std::uint32_t* error_code, char* error,
+                                      std::size_t error_size);
 /// Destroys a port returned by the matching create.
 typedef void (*noisebench_destroy_fn)(void* context, void* port);
 

@@ -80,7 +80,7 @@ class CocoModel : public NoiseModel {
   }
 
   void apply(const CandidatesRef& /*x*/, ValuesRef values, Rng& rng) override {
-    if (!bound_) throw EvaluationError(std::string(Derived::kName) + ": bind() must be called before apply()");
+    if (!bound_) throw EvaluationError("bind() must be called before apply()");
     auto& self = *static_cast<Derived*>(this);
     if (!self.enabled()) return;
     for (Eigen::Index i = 0; i < values.size(); ++i) {
@@ -130,7 +130,8 @@ class CocoUniform final : public CocoModel<CocoUniform> {
   void configure(int dimension) {
     if (level_ == Level::custom) return;
     if (dimension < 1) {
-      throw ParameterError(fmt::format("{}: the problem's dimension must be >= 1 for level {}, got {}", kName,
+      // Called from bind(): the host names the component in front of the message.
+      throw ParameterError(fmt::format("the problem's dimension must be >= 1 for level {}, got {}",
                                        level_ == Level::moderate ? "moderate" : "severe", dimension));
     }
     alpha_ = coco_noise::uniform_alpha(level_ == Level::severe, dimension);

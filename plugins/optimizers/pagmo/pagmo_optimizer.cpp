@@ -231,10 +231,10 @@ PagmoOptimizer::PagmoOptimizer(const nlohmann::json& params, std::string subject
 
 void PagmoOptimizer::check(const ProblemInfo& info) const {
   if (info.dimension < 1) {
-    throw ConfigError(subject_ + ": problem dimension must be >= 1, got " + std::to_string(info.dimension));
+    throw ConfigError("problem dimension must be >= 1, got " + std::to_string(info.dimension));
   }
   if (info.initialisation_box() == nullptr) {
-    throw ConfigError(subject_ + ": needs a bounded problem or an initialisation box (pagmo2 searches inside bounds)");
+    throw ConfigError("needs a bounded problem or an initialisation box (pagmo2 searches inside bounds)");
   }
   // Let pagmo2 judge the problem itself: build the population and the
   // algorithm on a stand-in problem with the same facts, and evolve until the
@@ -259,7 +259,7 @@ void PagmoOptimizer::check(const ProblemInfo& info) const {
     const std::string why = reason(e);
     const bool refused_stochastic = stochastic && why.find("stochastic") != std::string::npos;
     throw ConfigError(
-        subject_ + ": pagmo2's " + a.name + " refuses the problem: " + why +
+        "pagmo2's " + a.name + " refuses the problem: " + why +
         (refused_stochastic ? " (the problem is stochastic; stochastic: \"no\" runs it as if it were not)" : ""));
   }
 }
@@ -306,7 +306,7 @@ OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
       try {
         algo = a.make(s.options, setup, amount, pagmo_seed(ctx.algorithm));
       } catch (const std::invalid_argument& e) {
-        throw EvaluationError(subject_ + ": pagmo2 refused the settings of " + a.name + ": " + reason(e));
+        throw EvaluationError("pagmo2 refused the settings of " + a.name + ": " + reason(e));
       }
       if (a.batch && !stochastic) attach_batch(algo, b);
       const std::int64_t before = objective.used();
@@ -322,7 +322,7 @@ OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
     // The budget is spent (or an evaluation failed): pop holds the last
     // population pagmo2 returned.
   } catch (const std::invalid_argument& e) {
-    throw EvaluationError(subject_ + ": pagmo2's " + a.name + " failed: " + reason(e));
+    throw EvaluationError("pagmo2's " + a.name + " failed: " + reason(e));
   }
   if (b.count != b.reported) b.report();
   if (out.message.empty()) {

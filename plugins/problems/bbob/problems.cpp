@@ -32,11 +32,11 @@ ProblemInfo info_of(const Function& f) {
   return info;
 }
 
-void check_batch(const char* component, const Function& f, const CandidatesRef& x, const ValuesRef& out) {
+// The host names the component in front of the message.
+void check_batch(const Function& f, const CandidatesRef& x, const ValuesRef& out) {
   if (x.rows() != f.dimension() || out.size() != x.cols())
-    throw EvaluationError(
-        fmt::format("{}: a batch must have {} rows and one value per column, got {} x {} and {} values", component,
-                    f.dimension(), x.rows(), x.cols(), out.size()));
+    throw EvaluationError(fmt::format("a batch must have {} rows and one value per column, got {} x {} and {} values",
+                                      f.dimension(), x.rows(), x.cols(), out.size()));
 }
 
 /// sum max(0, |x_i| - 5)^2 (bbob-noisy's f_pen).
@@ -95,7 +95,7 @@ ProblemInfo BbobProblem::info() const { return info_of(f_); }
 void BbobProblem::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/) { evaluate_true(x, out); }
 
 void BbobProblem::evaluate_true(const CandidatesRef& x, ValuesRef out) {
-  check_batch("bbob", f_, x, out);
+  check_batch(f_, x, out);
   for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = f_.value(x.col(j).data());
 }
 
@@ -150,7 +150,7 @@ double BbobNoisyProblem::observe(double f_true, const double* x, Rng& rng) const
 }
 
 void BbobNoisyProblem::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
-  check_batch("bbob_noisy", f_, x, out);
+  check_batch(f_, x, out);
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
     const double* xj = x.col(j).data();
     out[j] = observe(f_.value(xj), xj, rng);
@@ -158,7 +158,7 @@ void BbobNoisyProblem::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng)
 }
 
 void BbobNoisyProblem::evaluate_true(const CandidatesRef& x, ValuesRef out) {
-  check_batch("bbob_noisy", f_, x, out);
+  check_batch(f_, x, out);
   for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = f_.value(x.col(j).data());
 }
 

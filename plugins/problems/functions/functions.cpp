@@ -68,8 +68,7 @@ void TestFunction::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/)
 
 void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) {
   if (x.rows() != dimension_) {
-    throw EvaluationError(
-        fmt::format("{}: candidates have {} rows, expected dimension {}", name_of(kind_), x.rows(), dimension_));
+    throw EvaluationError(fmt::format("candidates have {} rows, expected dimension {}", x.rows(), dimension_));
   }
   if (kind_ == Kind::griewank) {
     const double inv = 1.0 / 4000.0;

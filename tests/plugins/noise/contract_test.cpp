@@ -164,7 +164,7 @@ TEST(InvalidParameters, CocoUniformPresetNeedsADimension) {
     ADD_FAILURE() << "dimension 0 accepted";
   } catch (const noisebench::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "noise 'coco_uniform': coco_uniform: the problem's dimension must be >= 1 for level severe, got 0");
+              "noise 'coco_uniform': the problem's dimension must be >= 1 for level severe, got 0");
   }
 }
 

@@ -166,7 +166,7 @@ TEST(PagmoParams, RefusingAlgorithmsSayWhyBeforeAnyEvaluation) {
     } catch (const noisebench::ConfigError& e) {
       m = e.what();
     }
-    EXPECT_THAT(m, HasSubstr(std::string("pagmo: pagmo2's ") + a +
+    EXPECT_THAT(m, HasSubstr(std::string("optimizer 'pagmo': pagmo2's ") + a +
                              " refuses the problem: The problem appears to be "
                              "stochastic"))
         << m;
@@ -190,8 +190,8 @@ TEST(PagmoParams, ProblemsWithoutABoxAreRefused) {
     make({{"algorithm", "de"}})->check(info);
     FAIL() << "accepted a problem without bounds";
   } catch (const noisebench::ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("pagmo: needs a bounded problem or an initialisation box (pagmo2 searches "
-                                    "inside bounds)"));
+    EXPECT_THAT(e.what(), HasSubstr("optimizer 'pagmo': needs a bounded problem or an initialisation box (pagmo2 "
+                                    "searches inside bounds)"));
   }
 }
 
@@ -206,7 +206,7 @@ TEST(PagmoParams, RulesOnlyPagmoKnowsAreRefusedByTheProbe) {
   } catch (const noisebench::ConfigError& e) {
     m = e.what();
   }
-  EXPECT_THAT(m, HasSubstr("pagmo: pagmo2's sga refuses the problem: "));
+  EXPECT_THAT(m, HasSubstr("optimizer 'pagmo': pagmo2's sga refuses the problem: "));
   expect_one_line(m);
   EXPECT_EQ(s.calls, 0);
 }
