@@ -73,16 +73,16 @@ nlohmann::json Aggregation::to_json() const {
 }
 
 double Aggregation::combine(const ConstValuesRef& values, Sense sense) const {
-  Accumulator acc;
-  acc.reserve(*this, static_cast<std::size_t>(values.size()));
-  for (Eigen::Index i = 0; i < values.size(); ++i) acc.add(*this, values[i]);
-  return acc.value(*this, sense);
+  Accumulator acc(*this);
+  acc.reserve(static_cast<std::size_t>(values.size()));
+  for (Eigen::Index i = 0; i < values.size(); ++i) acc.add(values[i]);
+  return acc.value(sense);
 }
 
-double Accumulator::value(const Aggregation& agg, Sense sense) const {
+double Accumulator::value(Sense sense) const noexcept {
   if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
   const double n = static_cast<double>(count_);
-  switch (agg.kind()) {
+  switch (agg_.kind()) {
     case Aggregation::Kind::worst:
       return sense == Sense::minimize ? max_ : min_;
     case Aggregation::Kind::best:
@@ -90,15 +90,13 @@ double Accumulator::value(const Aggregation& agg, Sense sense) const {
     case Aggregation::Kind::mean:
       return sum_ / n;
     case Aggregation::Kind::median: {
-      const auto mid = values_.begin() + static_cast<std::ptrdiff_t>(values_.size() / 2);
-      std::nth_element(values_.begin(), mid, values_.end());
-      const double upper = *mid;
+      const std::size_t mid = values_.size() / 2;
+      const double upper = values_[mid];
       if (values_.size() % 2 == 1) return upper;
-      const double lower = *std::max_element(values_.begin(), mid);
-      return 0.5 * (lower + upper);
+      return 0.5 * (values_[mid - 1] + upper);
     }
     case Aggregation::Kind::power: {
-      const double s = agg.exponent();
+      const double s = agg_.exponent();
       if (s == -std::numeric_limits<double>::infinity()) return min_;
       if (s == std::numeric_limits<double>::infinity()) return max_;
       if (s == 0.0) return std::exp(power_sum_ / n);
@@ -108,8 +106,8 @@ double Accumulator::value(const Aggregation& agg, Sense sense) const {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-void Accumulator::throw_not_positive(const Aggregation& agg, double v) {
-  throw ParameterError("aggregate " + agg.name() + ": the power mean is defined for positive values only, got " +
+void Accumulator::throw_not_positive(double v) const {
+  throw ParameterError("aggregate " + agg_.name() + ": the power mean is defined for positive values only, got " +
                        fmt::format("{}", v) + " (use worst, best, mean or median for values that can be <= 0)");
 }
 

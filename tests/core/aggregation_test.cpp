@@ -13,9 +13,9 @@ using noisebench::Sense;
 namespace {
 
 double agg_of(const Aggregation& a, std::initializer_list<double> vs, Sense sense = Sense::minimize) {
-  Accumulator acc;
-  for (double v : vs) acc.add(a, v);
-  return acc.value(a, sense);
+  Accumulator acc(a);
+  for (double v : vs) acc.add(v);
+  return acc.value(sense);
 }
 
 }  // namespace
@@ -45,27 +45,43 @@ TEST(Aggregation, PowerMeans) {
 }
 
 TEST(Aggregation, PowerMeanRefusesNonPositiveValues) {
-  Accumulator acc;
-  const auto a = Aggregation::power(2.0);
+  Accumulator acc(Aggregation::power(2.0));
   try {
-    acc.add(a, -1.5);
+    acc.add(-1.5);
     FAIL() << "expected ParameterError";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("defined for positive values only, got -1.5"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(acc.add(Aggregation::power(0.0), 0.0), ParameterError);
+  Accumulator geometric(Aggregation::power(0.0));
+  EXPECT_THROW(geometric.add(0.0), ParameterError);
 }
 
 TEST(Aggregation, ResetStartsAFreshHistory) {
-  Accumulator acc;
-  const auto a = Aggregation::worst();
-  acc.add(a, 10);
-  acc.add(a, 20);
+  Accumulator acc(Aggregation::worst());
+  acc.add(10);
+  acc.add(20);
   acc.reset();
-  acc.add(a, 1);
+  acc.add(1);
   EXPECT_EQ(acc.count(), 1);
-  EXPECT_EQ(acc.value(a, Sense::minimize), 1);
-  EXPECT_TRUE(std::isnan(Accumulator().value(a, Sense::minimize)));
+  EXPECT_EQ(acc.value(Sense::minimize), 1);
+  EXPECT_EQ(acc.aggregation().kind(), Aggregation::Kind::worst);
+  EXPECT_TRUE(std::isnan(Accumulator(Aggregation::worst()).value(Sense::minimize)));
+}
+
+// The median read between additions (as the optimizers do after every
+// re-evaluation) is the median of what was added so far, and reading it
+// changes nothing: a const Accumulator gives the same value twice.
+TEST(Aggregation, MedianReadsBetweenAdditions) {
+  Accumulator acc(Aggregation::median());
+  acc.reserve(8);
+  const double values[] = {7, -2, 7, 3, 11, 0.5, -9, 4};
+  const double medians[] = {7, 2.5, 7, 5, 7, 5, 3, 3.5};
+  for (std::size_t i = 0; i < std::size(values); ++i) {
+    acc.add(values[i]);
+    const Accumulator& read = acc;
+    EXPECT_EQ(read.value(Sense::minimize), medians[i]) << "after " << i + 1 << " values";
+    EXPECT_EQ(read.value(Sense::maximize), medians[i]);
+  }
 }
 
 TEST(Aggregation, ParseAndName) {

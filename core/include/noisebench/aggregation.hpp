@@ -9,13 +9,14 @@
 ///   power mean   P_s = ((1/n) sum v_i^s)^(1/s), s = -inf (min), 0 (geometric),
 ///                +inf (max); defined for positive values only.
 /// The running state is O(1) per candidate (count, sum, min, max, a power or
-/// log sum); only `median` keeps the list of values.
+/// log sum); only `median` keeps the list of values (kept sorted as they
+/// arrive, so that reading the median changes nothing).
 ///
 /// Example:
 ///   auto agg = noisebench::Aggregation::parse(nlohmann::json("worst"));
-///   noisebench::Accumulator acc;
-///   acc.add(agg, 3.0); acc.add(agg, 5.0);
-///   double v = acc.value(agg, noisebench::Sense::minimize);   // 5.0
+///   noisebench::Accumulator acc(agg);
+///   acc.add(3.0); acc.add(5.0);
+///   double v = acc.value(noisebench::Sense::minimize);   // 5.0
 #pragma once
 
 #include <noisebench/error.hpp>
@@ -67,9 +68,15 @@ class Aggregation {
   double exponent_ = 1.0;
 };
 
-/// The running state of one candidate's repeated evaluations.
+/// The running state of one candidate's repeated evaluations under one
+/// Aggregation (given at construction).
 class Accumulator {
  public:
+  /// An empty history aggregated by `agg` (default: mean).
+  explicit Accumulator(Aggregation agg = Aggregation::mean()) noexcept : agg_(agg) {}
+
+  const Aggregation& aggregation() const noexcept { return agg_; }
+
   /// Starts a fresh history (a replaced personal best, a new child).
   void reset() noexcept {
     count_ = 0;
@@ -82,21 +89,22 @@ class Accumulator {
 
   /// Adds one evaluation. Throws ParameterError for a power mean handed a
   /// value that is not positive.
-  void add(const Aggregation& agg, double v) {
+  void add(double v) {
     ++count_;
     sum_ += v;
     min_ = std::min(min_, v);
     max_ = std::max(max_, v);
-    switch (agg.kind()) {
+    switch (agg_.kind()) {
       case Aggregation::Kind::median:
-        values_.push_back(v);
+        // Sorted insertion: O(n) like the selection it replaces, and value() stays read-only.
+        values_.insert(std::upper_bound(values_.begin(), values_.end(), v), v);
         break;
       case Aggregation::Kind::power:
-        if (!(v > 0.0)) throw_not_positive(agg, v);
-        if (agg.exponent() == 0.0) {
+        if (!(v > 0.0)) throw_not_positive(v);
+        if (agg_.exponent() == 0.0) {
           power_sum_ += std::log(v);
-        } else if (std::isfinite(agg.exponent())) {
-          power_sum_ += std::pow(v, agg.exponent());
+        } else if (std::isfinite(agg_.exponent())) {
+          power_sum_ += std::pow(v, agg_.exponent());
         }
         break;
       default:
@@ -105,7 +113,7 @@ class Accumulator {
   }
 
   /// The aggregate of every value added since the last reset (NaN when none).
-  double value(const Aggregation& agg, Sense sense) const;
+  double value(Sense sense) const noexcept;
 
   std::int64_t count() const noexcept { return count_; }
   double sum() const noexcept { return sum_; }
@@ -113,19 +121,20 @@ class Accumulator {
   double max() const noexcept { return max_; }
 
   /// Reserves room for n values (median only), so that adding stays allocation-free.
-  void reserve(const Aggregation& agg, std::size_t n) {
-    if (agg.needs_history()) values_.reserve(n);
+  void reserve(std::size_t n) {
+    if (agg_.needs_history()) values_.reserve(n);
   }
 
  private:
-  [[noreturn]] static void throw_not_positive(const Aggregation& agg, double v);
+  [[noreturn]] void throw_not_positive(double v) const;
 
+  Aggregation agg_;
   std::int64_t count_ = 0;
   double sum_ = 0.0;
   double power_sum_ = 0.0;
   double min_ = std::numeric_limits<double>::infinity();
   double max_ = -std::numeric_limits<double>::infinity();
-  mutable std::vector<double> values_;  // median only; value() partially sorts a copy-free view
+  std::vector<double> values_;  // median only, sorted
 };
 
 }  // namespace noisebench
