@@ -24,6 +24,7 @@
 #include "components.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 #include <noisebench/optimizer.hpp>
 
 #include <cmath>
@@ -52,16 +53,13 @@ class OnePlusOneEs final : public noisebench::Optimizer {
     }
   }
 
-  void check(const ProblemInfo& info) const override {
-    if (info.initialisation_box() == nullptr) {
-      throw noisebench::ConfigError("one_plus_one_es needs a bounded problem or an initialisation box");
-    }
-  }
+  // The SDK's check of the initialisation box (noisebench/initialisation.hpp);
+  // the host prefixes its message with "optimizer 'one_plus_one_es': ".
+  void check(const ProblemInfo& info) const override { noisebench::require_initialisation_box(info); }
 
   OptimizerResult run(Objective& objective, RunContext& ctx) override {
     const ProblemInfo& info = objective.info();
-    check(info);
-    const noisebench::Box& box = *info.initialisation_box();
+    const noisebench::Box& box = noisebench::require_initialisation_box(info);
     const int d = info.dimension;
     const double up = std::exp(1.0 / (3.0 * damping_));
     const double down = std::exp(-1.0 / (12.0 * damping_));
@@ -69,7 +67,7 @@ class OnePlusOneEs final : public noisebench::Optimizer {
     // Everything the loop touches is allocated here, once.
     Eigen::MatrixXd parent(d, 1), child(d, 1);
     Eigen::VectorXd f_parent(1), f_child(1);
-    for (int i = 0; i < d; ++i) parent(i, 0) = ctx.init.uniform(box.lower[i], box.upper[i]);
+    noisebench::sample_uniform(parent, box, ctx.init);
     double sigma = sigma0_ * box.width().mean();
 
     OptimizerResult r;

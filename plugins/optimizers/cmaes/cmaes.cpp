@@ -11,6 +11,7 @@
 #include "uncertainty.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -98,28 +99,10 @@ Constants Constants::make(int n, const Settings& s, const std::string& name) {
   return k;
 }
 
-CmaEs::CmaEs(std::string name, const nlohmann::json& params)
-    : name_(std::move(name)), s_(Settings::from_json(name_, params)) {}
+CmaEs::CmaEs(const nlohmann::json& params, const std::string& name)
+    : name_(name), s_(Settings::from_json(name_, params)) {}
 
-void CmaEs::check(const ProblemInfo& info) const {
-  const Box* box = info.initialisation_box();
-  if (box == nullptr) {
-    // The host prefixes "optimizer '<name>': ".
-    throw ConfigError(
-        "needs a bounded problem or an initialisation box, and this problem has neither (bounds and init_box are "
-        "empty)");
-  }
-  for (Eigen::Index i = 0; i < box->size(); ++i) {
-    if (!std::isfinite(box->lower[i]) || !std::isfinite(box->upper[i]) || box->lower[i] > box->upper[i]) {
-      throw ConfigError(
-          fmt::format("needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}",
-                      box->lower[i], box->upper[i], i));
-    }
-  }
-  if (info.dimension < 1) {
-    throw ConfigError(fmt::format("needs a dimension >= 1, got {}", info.dimension));
-  }
-}
+void CmaEs::check(const ProblemInfo& info) const { require_initialisation_box(info); }
 
 namespace {
 
@@ -128,7 +111,7 @@ class Run {
  public:
   Run(const Settings& s, const Constants& k, Objective& objective, RunContext& ctx)
       : s_(s), k_(k), obj_(objective), ctx_(ctx), info_(objective.info()), n_(k.n), lambda_(k.lambda) {
-    const Box& box = *info_.initialisation_box();
+    const Box& box = require_initialisation_box(info_);
     if (info_.bounds) bounds_ = &*info_.bounds;
     m_.resize(n_);
     for (int i = 0; i < n_; ++i) {

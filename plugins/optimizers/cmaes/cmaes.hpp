@@ -130,7 +130,7 @@ struct Constants {
 class CmaEs final : public Optimizer {
  public:
   /// `name` is the component name, used in messages.
-  CmaEs(std::string name, const nlohmann::json& params);
+  CmaEs(const nlohmann::json& params, const std::string& name);
 
   /// Refuses a problem without a finite, ordered initialisation box.
   void check(const ProblemInfo& info) const override;

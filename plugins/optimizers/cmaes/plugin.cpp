@@ -78,21 +78,14 @@ Schema schema() {
 
 }  // namespace noisebench::cmaes
 
-namespace {
-
-noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
-  return
-      [name = std::move(name)](const nlohmann::json& p) { return std::make_unique<noisebench::cmaes::CmaEs>(name, p); };
-}
-
-}  // namespace
-
 NOISEBENCH_PLUGIN(plugin) {
+  using noisebench::cmaes::CmaEs;
   using noisebench::cmaes::schema;
-  plugin.optimizer("cmaes_native", "1.0.0",
-                   "CMA-ES (Hansen's tutorial): CSA, rank-one and rank-mu updates, default lambda and weights",
-                   schema(), factory("cmaes_native"));
-  plugin.optimizer("uh_cmaes", "1.0.0",
-                   "UH-CMA-ES (Hansen et al. 2009): CMA-ES with rank-change uncertainty measurement and treatment",
-                   schema().with_defaults({{"uncertainty_handling", true}}), factory("uh_cmaes"));
+  plugin.optimizer<CmaEs>("cmaes_native", "1.0.0",
+                          "CMA-ES (Hansen's tutorial): CSA, rank-one and rank-mu updates, default lambda and weights",
+                          schema());
+  plugin.optimizer<CmaEs>(
+      "uh_cmaes", "1.0.0",
+      "UH-CMA-ES (Hansen et al. 2009): CMA-ES with rank-change uncertainty measurement and treatment",
+      schema().with_defaults({{"uncertainty_handling", true}}));
 }

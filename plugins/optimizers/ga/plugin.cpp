@@ -8,6 +8,7 @@
 #include "selection.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 #include <noisebench/plugin.hpp>
 
 #include <memory>
@@ -86,31 +87,18 @@ GaSettings GaSettings::from_json(const nlohmann::json& p, const std::string& com
 
 Ga::Ga(const nlohmann::json& params, const std::string& component) : s_(GaSettings::from_json(params, component)) {}
 
-void Ga::check(const ProblemInfo& info) const {
-  const Box* box = info.initialisation_box();
-  if (box == nullptr) {
-    // The host prefixes check() messages with the component's name.
-    throw ConfigError(
-        "needs a bounded problem or an initialisation box to draw its initial population, "
-        "and this problem has neither");
-  }
-  if (info.dimension < 1 || box->size() != info.dimension) {
-    throw ConfigError("the problem's initialisation box has " + std::to_string(box->size()) +
-                      " coordinates for dimension " + std::to_string(info.dimension));
-  }
-}
+void Ga::check(const ProblemInfo& info) const { require_initialisation_box(info); }
 
 }  // namespace noisebench::ga
 
 NOISEBENCH_PLUGIN(plugin) {
   using noisebench::ga::Ga;
   const noisebench::Schema schema = noisebench::ga::schema();
-  plugin.optimizer("ga", "1.0.0",
-                   "genetic algorithm: roulette selection, one-point crossover, uniform mutation, "
-                   "best P of parents and children survive",
-                   schema, [](const nlohmann::json& p) { return std::make_unique<Ga>(p, "ga"); });
-  plugin.optimizer("ga_min", "1.0.0",
-                   "noise-resistant GA: parents re-evaluated every generation, believed value = worst evaluation",
-                   schema.with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}),
-                   [](const nlohmann::json& p) { return std::make_unique<Ga>(p, "ga_min"); });
+  plugin.optimizer<Ga>("ga", "1.0.0",
+                       "genetic algorithm: roulette selection, one-point crossover, uniform mutation, "
+                       "best P of parents and children survive",
+                       schema);
+  plugin.optimizer<Ga>("ga_min", "1.0.0",
+                       "noise-resistant GA: parents re-evaluated every generation, believed value = worst evaluation",
+                       schema.with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}));
 }

@@ -3,6 +3,7 @@
 #include "nlopt_optimizer.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 #include <noisebench/params.hpp>
 
 #include <algorithm>
@@ -177,41 +178,41 @@ Settings Settings::from_json(const nlohmann::json& p, const std::string& subject
   return s;
 }
 
-NloptOptimizer::NloptOptimizer(const nlohmann::json& params, std::string subject)
-    : settings_(Settings::from_json(params, subject)), subject_(std::move(subject)) {}
+NloptOptimizer::NloptOptimizer(const nlohmann::json& params, const std::string& name)
+    : settings_(Settings::from_json(params, name)) {}
 
-void NloptOptimizer::check(const ProblemInfo& info) const {
-  if (info.initialisation_box() == nullptr) {
-    throw ConfigError(subject_ + ": needs a bounded problem or an initialisation box (" + settings_.algorithm->name +
-                      (settings_.algorithm->global ? " searches inside bounds" : " starts inside the box") + ")");
-  }
-  if (info.dimension < 1) {
-    throw ConfigError(subject_ + ": problem dimension must be >= 1, got " + std::to_string(info.dimension));
-  }
+void NloptOptimizer::check(const ProblemInfo& info) const { require_initialisation_box(info); }
+
+namespace {
+
+/// Where NLopt searches: the problem's bounds, or for global algorithms on an
+/// unbounded problem the initialisation box; null for a local algorithm on
+/// an unbounded problem.
+const Box* search_box(const Settings& s, const ProblemInfo& info, const Box& init) {
+  if (info.bounds) return &*info.bounds;
+  return s.algorithm->global ? &init : nullptr;
 }
 
-OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
-  const ProblemInfo& info = objective.info();
-  check(info);
-  const Settings& s = settings_;
-  const unsigned n = static_cast<unsigned>(info.dimension);
-  const Box& init = *info.initialisation_box();
-  const bool bounded = info.bounds.has_value();
-  // Global algorithms need finite bounds: the initialisation box stands in.
-  const bool set_bounds = bounded || s.algorithm->global;
-  const Box& box = bounded ? *info.bounds : init;
-
-  nlopt::opt opt(s.algorithm->id, n);
-  if (set_bounds) {
-    opt.set_lower_bounds(to_std(box.lower));
-    opt.set_upper_bounds(to_std(box.upper));
-  }
+/// The starting point: the centre of the initialisation box, or uniform in it.
+std::vector<double> start_point(const Settings& s, const Box& init, Rng& init_rng) {
+  const auto n = static_cast<std::size_t>(init.size());
   std::vector<double> x(n);
-  for (unsigned i = 0; i < n; ++i) {
-    x[i] = s.start == Start::random ? ctx.init.uniform(init.lower[i], init.upper[i])
-                                    : 0.5 * (init.lower[i] + init.upper[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto j = static_cast<Eigen::Index>(i);
+    x[i] = s.start == Start::random ? init_rng.uniform(init.lower[j], init.upper[j])
+                                    : 0.5 * (init.lower[j] + init.upper[j]);
   }
-  const std::int64_t remaining = objective.remaining();
+  return x;
+}
+
+/// The NLopt object of one run: algorithm, bounds, budget, tolerances, and
+/// the local optimizer of the algorithms that take one.
+nlopt::opt configure(const Settings& s, unsigned n, const Box* box, const Box& init, std::int64_t remaining) {
+  nlopt::opt opt(s.algorithm->id, n);
+  if (box != nullptr) {
+    opt.set_lower_bounds(to_std(box->lower));
+    opt.set_upper_bounds(to_std(box->upper));
+  }
   // maxeval is an int; a larger budget is enforced by the forced stop alone.
   opt.set_maxeval(remaining > INT_MAX ? 0 : static_cast<int>(std::max<std::int64_t>(remaining, 0)));
   opt.set_xtol_rel(s.xtol_rel);
@@ -221,7 +222,7 @@ OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
   if (s.population > 0) opt.set_population(static_cast<unsigned>(s.population));
   if (s.initial_step > 0) {
     opt.set_initial_step(s.initial_step);
-  } else if (!set_bounds) {
+  } else if (box == nullptr) {
     opt.set_initial_step(to_std(0.25 * init.width()));
   }
   for (const auto& [name, value] : s.params) opt.set_param(name.c_str(), value);
@@ -231,52 +232,45 @@ OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
     local.set_ftol_rel(s.local_ftol_rel);
     opt.set_local_optimizer(local);
   }
+  return opt;
+}
 
-  Bridge b;
-  b.objective = &objective;
-  b.opt = &opt;
-  b.observer = &ctx.observer;
-  b.sign = info.sense == Sense::maximize ? -1.0 : 1.0;
-  b.x.resize(n, 1);
-  b.f.resize(1);
-  b.best_x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-  b.report_every = s.report_every;
-  b.bounds = set_bounds ? &box : nullptr;
-  opt.set_min_objective(&bridge_callback, &b);
-
-  OptimizerResult out;
-  double fmin = HUGE_VAL;
-  if (remaining > 0) {
-    // Thread-local in NLopt (see the header): seeds this thread's stream only.
-    nlopt::srand(nlopt_seed(ctx.algorithm));
-    try {
-      out.message = result_text(opt.optimize(x, fmin));
-    } catch (const nlopt::forced_stop&) {
-      out.message = b.stop == StopReason::failed ? "stopped: an evaluation failed" : "budget exhausted (forced stop)";
-    } catch (const nlopt::roundoff_limited&) {
-      out.message = "roundoff limited";  // NLopt's x is still its best point
-    } catch (const std::invalid_argument& e) {
-      if (b.error) std::rethrow_exception(b.error);
-      throw EvaluationError(subject_ + ": NLopt refused the setup of " + s.algorithm->name + ": " + e.what());
-    } catch (const std::bad_alloc&) {
-      if (b.error) std::rethrow_exception(b.error);
-      throw;
-    } catch (const std::runtime_error& e) {
-      if (b.error) std::rethrow_exception(b.error);
-      throw EvaluationError(subject_ + ": " + s.algorithm->name + " failed: " + e.what());
-    }
+/// Runs NLopt from x (which it overwrites with its result) and returns the
+/// termination message. An exception of the callback is rethrown here, after
+/// NLopt's C frames are gone; NLopt's own failures become EvaluationError.
+std::string optimize(nlopt::opt& opt, const Settings& s, Bridge& b, std::vector<double>& x, double& fmin,
+                     Rng& algorithm_rng) {
+  // Thread-local in NLopt (see the header): seeds this thread's stream only.
+  nlopt::srand(nlopt_seed(algorithm_rng));
+  std::string message;
+  try {
+    message = result_text(opt.optimize(x, fmin));
+  } catch (const nlopt::forced_stop&) {
+    message = b.stop == StopReason::failed ? "stopped: an evaluation failed" : "budget exhausted (forced stop)";
+  } catch (const nlopt::roundoff_limited&) {
+    message = "roundoff limited";  // NLopt's x is still its best point
+  } catch (const std::invalid_argument& e) {
     if (b.error) std::rethrow_exception(b.error);
-  } else {
-    out.message = "budget exhausted before the start";
+    throw EvaluationError("NLopt refused the setup of " + s.algorithm->name + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    if (b.error) std::rethrow_exception(b.error);
+    throw;
+  } catch (const std::runtime_error& e) {
+    if (b.error) std::rethrow_exception(b.error);
+    throw EvaluationError(s.algorithm->name + " failed: " + e.what());
   }
-  if (b.any && b.objective->used() != b.reported_at) b.report();
-  if (b.outside > 0) out.message += "; " + std::to_string(b.outside) + " candidates outside the bounds not evaluated";
+  if (b.error) std::rethrow_exception(b.error);
+  return message;
+}
 
-  // NLopt means to return its best evaluation, and most algorithms return
-  // exactly that point. Not all: after a forced stop MLSL and AUGLAG return
-  // the start of the interrupted local search, and the original DIRECT maps
-  // its point back from the unit cube, off by rounding. The best point the
-  // callback saw is NLopt's best evaluation in every case, bit for bit.
+/// The recommendation. NLopt means to return its best evaluation, and most
+/// algorithms return exactly that point. Not all: after a forced stop MLSL
+/// and AUGLAG return the start of the interrupted local search, and the
+/// original DIRECT maps its point back from the unit cube, off by rounding.
+/// The best point the callback saw is NLopt's best evaluation in every case,
+/// bit for bit.
+void recommend(OptimizerResult& out, const Bridge& b, const std::vector<double>& x, double fmin) {
+  const auto n = static_cast<Eigen::Index>(x.size());
   if (b.any) {
     out.recommendation = b.best_x;
     out.believed = b.sign * b.best;
@@ -289,6 +283,39 @@ OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
   }
   out.population = out.recommendation;
   out.population_believed = Eigen::VectorXd::Constant(1, out.believed);
+}
+
+}  // namespace
+
+OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
+  const ProblemInfo& info = objective.info();
+  const Box& init = require_initialisation_box(info);
+  const Settings& s = settings_;
+  const unsigned n = static_cast<unsigned>(info.dimension);
+  // Global algorithms need finite bounds: the initialisation box stands in.
+  const Box* box = search_box(s, info, init);
+  const std::int64_t remaining = objective.remaining();
+  nlopt::opt opt = configure(s, n, box, init, remaining);
+  std::vector<double> x = start_point(s, init, ctx.init);
+
+  Bridge b;
+  b.objective = &objective;
+  b.opt = &opt;
+  b.observer = &ctx.observer;
+  b.sign = info.sense == Sense::maximize ? -1.0 : 1.0;
+  b.x.resize(n, 1);
+  b.f.resize(1);
+  b.best_x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  b.report_every = s.report_every;
+  b.bounds = box;
+  opt.set_min_objective(&bridge_callback, &b);
+
+  OptimizerResult out;
+  double fmin = HUGE_VAL;
+  out.message = remaining > 0 ? optimize(opt, s, b, x, fmin, ctx.algorithm) : "budget exhausted before the start";
+  if (b.any && b.objective->used() != b.reported_at) b.report();
+  if (b.outside > 0) out.message += "; " + std::to_string(b.outside) + " candidates outside the bounds not evaluated";
+  recommend(out, b, x, fmin);
   out.iterations = objective.used();
   return out;
 }

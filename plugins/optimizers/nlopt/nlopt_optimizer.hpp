@@ -69,10 +69,10 @@ struct Settings {
 /// The optimizer component. Thread-compatible: one instance per run.
 class NloptOptimizer final : public Optimizer {
  public:
-  /// From resolved parameters; `subject` names the component in messages.
-  NloptOptimizer(const nlohmann::json& params, std::string subject);
+  /// From resolved parameters; `name` names the component in parameter messages.
+  NloptOptimizer(const nlohmann::json& params, const std::string& name);
 
-  /// Refuses problems with neither bounds nor an initialisation box.
+  /// Refuses problems without a finite initialisation box (or bounds) of their dimension.
   void check(const ProblemInfo& info) const override;
 
   /// One NLopt optimisation over what is left of the budget.
@@ -82,7 +82,6 @@ class NloptOptimizer final : public Optimizer {
 
  private:
   Settings settings_;
-  std::string subject_;
 };
 
 /// The seed handed to nlopt::srand for a run: the upper 32 bits of the first

@@ -49,9 +49,7 @@ Schema schema() {
 }
 
 void add(noisebench::PluginBuilder& plugin, const std::string& name, const std::string& description, const Schema& s) {
-  plugin.optimizer(name, "1.0.0", description, s, [name](const nlohmann::json& p) {
-    return std::make_unique<noisebench::nlopt_plugin::NloptOptimizer>(p, name);
-  });
+  plugin.optimizer<noisebench::nlopt_plugin::NloptOptimizer>(name, "1.0.0", description, s);
 }
 
 }  // namespace

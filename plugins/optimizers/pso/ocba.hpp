@@ -120,29 +120,45 @@ class Ocba {
     const std::span<double> w(weight_.data(), k);
     const std::size_t b = weights(mean, variance, sense, w);
 
-    // Ties with the best: equal shares among the tied ones; the remainder one
-    // each, the best first, then the others in index order.
     if (std::isinf(*std::max_element(w.begin(), w.end()))) {
-      std::int64_t tied = 0;
-      for (std::size_t i = 0; i < k; ++i) tied += std::isinf(w[i]) ? 1 : 0;
-      std::int64_t left = delta;
-      for (std::size_t i = 0; i < k; ++i) {
-        if (!std::isinf(w[i])) continue;
-        extra[i] = delta / tied;
-        left -= extra[i];
-      }
-      if (left > 0 && std::isinf(w[b])) {
-        ++extra[b];
-        --left;
-      }
-      for (std::size_t i = 0; i < k && left > 0; ++i) {
-        if (i == b || !std::isinf(w[i])) continue;
-        ++extra[i];
-        --left;
-      }
+      share_among_ties(w, b, delta, extra);
       return delta;
     }
+    return proportional(w, b, count, delta, extra);
+  }
 
+ private:
+  /// Ties with the best: equal shares among the tied ones; the remainder one
+  /// each, the best first, then the others in index order.
+  static void share_among_ties(std::span<const double> w, std::size_t b, std::int64_t delta,
+                               std::span<std::int64_t> extra) {
+    const std::size_t k = w.size();
+    std::int64_t tied = 0;
+    for (std::size_t i = 0; i < k; ++i) tied += std::isinf(w[i]) ? 1 : 0;
+    std::int64_t left = delta;
+    for (std::size_t i = 0; i < k; ++i) {
+      if (!std::isinf(w[i])) continue;
+      extra[i] = delta / tied;
+      left -= extra[i];
+    }
+    if (left > 0 && std::isinf(w[b])) {
+      ++extra[b];
+      --left;
+    }
+    for (std::size_t i = 0; i < k && left > 0; ++i) {
+      if (i == b || !std::isinf(w[i])) continue;
+      ++extra[i];
+      --left;
+    }
+  }
+
+  /// No ties: the samples held plus delta shared in proportion to the
+  /// weights, no candidate below what it holds (those are fixed at their
+  /// count and the rest shared again); the rounding remainder goes to the
+  /// best (or the heaviest). Returns delta, or 0 when every weight is 0.
+  std::int64_t proportional(std::span<const double> w, std::size_t b, std::span<const std::int64_t> count,
+                            std::int64_t delta, std::span<std::int64_t> extra) {
+    const std::size_t k = w.size();
     double total_weight = 0.0;
     std::size_t heaviest = 0;
     for (std::size_t i = 0; i < k; ++i) {
@@ -158,29 +174,7 @@ class Ocba {
       active_[i] = 1;
       wanted_[i] = 0;
     }
-    for (bool again = true; again;) {
-      again = false;
-      double active_weight = 0.0;
-      std::int64_t fixed = 0;
-      for (std::size_t i = 0; i < k; ++i) {
-        if (active_[i]) {
-          active_weight += w[i];
-        } else {
-          fixed += wanted_[i];
-        }
-      }
-      const double t = static_cast<double>(total - fixed);
-      for (std::size_t i = 0; i < k; ++i) {
-        if (!active_[i]) continue;
-        wanted_[i] = active_weight > 0.0 ? static_cast<std::int64_t>(std::floor(t / active_weight * w[i])) : 0;
-      }
-      for (std::size_t i = 0; i < k; ++i) {
-        if (active_[i] && wanted_[i] < count[i]) {
-          wanted_[i] = count[i];
-          active_[i] = 0;
-          again = true;
-        }
-      }
+    while (share(w, count, total)) {
     }
     std::int64_t given = 0;
     for (std::size_t i = 0; i < k; ++i) {
@@ -191,7 +185,36 @@ class Ocba {
     return delta;
   }
 
- private:
+  /// One round of the proportional share of `total` among the active
+  /// candidates; fixes those it would give less than they hold. Returns true
+  /// when it fixed any (another round is needed).
+  bool share(std::span<const double> w, std::span<const std::int64_t> count, std::int64_t total) {
+    const std::size_t k = w.size();
+    double active_weight = 0.0;
+    std::int64_t fixed = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      if (active_[i]) {
+        active_weight += w[i];
+      } else {
+        fixed += wanted_[i];
+      }
+    }
+    const double t = static_cast<double>(total - fixed);
+    for (std::size_t i = 0; i < k; ++i) {
+      if (!active_[i]) continue;
+      wanted_[i] = active_weight > 0.0 ? static_cast<std::int64_t>(std::floor(t / active_weight * w[i])) : 0;
+    }
+    bool again = false;
+    for (std::size_t i = 0; i < k; ++i) {
+      if (active_[i] && wanted_[i] < count[i]) {
+        wanted_[i] = count[i];
+        active_[i] = 0;
+        again = true;
+      }
+    }
+    return again;
+  }
+
   std::vector<double> weight_;
   std::vector<std::int64_t> wanted_;
   std::vector<unsigned char> active_;

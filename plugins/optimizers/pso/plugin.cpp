@@ -75,45 +75,36 @@ Schema er_schema() {
 
 }  // namespace noisebench::pso
 
-namespace {
-
-noisebench::PluginBuilder::OptimizerFactory factory(std::string name) {
-  return [name = std::move(name)](const nlohmann::json& p) { return std::make_unique<noisebench::pso::Pso>(name, p); };
-}
-
-}  // namespace
-
 NOISEBENCH_PLUGIN(plugin) {
   using noisebench::pso::er_schema;
   using noisebench::pso::ocba_schema;
+  using noisebench::pso::Pso;
+  using noisebench::pso::PsoOcba;
   using noisebench::pso::schema;
-  plugin.optimizer("pso", "1.1.0", "standard PSO (Pugh et al. 2005): personal bests are never re-evaluated", schema(),
-                   factory("pso"));
-  plugin.optimizer("pso_min", "1.1.0",
-                   "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = worst",
-                   schema().with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}), factory("pso_min"));
-  plugin.optimizer("pso_avg", "1.1.0",
-                   "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
-                   schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}), factory("pso_avg"));
+  plugin.optimizer<Pso>("pso", "1.1.0", "standard PSO (Pugh et al. 2005): personal bests are never re-evaluated",
+                        schema());
+  plugin.optimizer<Pso>("pso_min", "1.1.0",
+                        "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = worst",
+                        schema().with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}));
+  plugin.optimizer<Pso>("pso_avg", "1.1.0",
+                        "noise-resistant PSO: personal bests re-evaluated every iteration, believed value = mean",
+                        schema().with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}));
   // The reproduction's configuration of the paper's PSO family (docs/reproduction.md, "Ablation"):
   // the ring's neighbours are the particles on each side, velocities are clamped to x_max.
   const nlohmann::json y2005 = {{"neighbourhood_self", false}, {"v_max", 0.5}};
-  plugin.optimizer("pso_2005", "1.0.0",
-                   "standard PSO as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
-                   schema().with_defaults(y2005), factory("pso_2005"));
-  plugin.optimizer("pso_min_2005", "1.0.0",
-                   "pso_min as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
-                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}),
-                   factory("pso_min_2005"));
-  plugin.optimizer("pso_avg_2005", "1.0.0",
-                   "pso_avg as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
-                   schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}),
-                   factory("pso_avg_2005"));
-  plugin.optimizer("pso_er", "1.0.0",
-                   "PSO with equal resampling: every position evaluated `samples` times, believed value = mean",
-                   er_schema(), factory("pso_er"));
-  plugin.optimizer("pso_ocba", "1.0.0",
-                   "PSO with OCBA (Bartz-Beielstein et al. 2007): n0 samples per position, extra samples by OCBA",
-                   ocba_schema(),
-                   [](const nlohmann::json& p) { return std::make_unique<noisebench::pso::PsoOcba>("pso_ocba", p); });
+  plugin.optimizer<Pso>("pso_2005", "1.0.0",
+                        "standard PSO as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                        schema().with_defaults(y2005));
+  plugin.optimizer<Pso>("pso_min_2005", "1.0.0",
+                        "pso_min as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                        schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "worst"}}));
+  plugin.optimizer<Pso>("pso_avg_2005", "1.0.0",
+                        "pso_avg as configured for the 2005 reproduction: neighbours i-1, i+1 only, |v| <= x_max",
+                        schema().with_defaults(y2005).with_defaults({{"reevaluate", true}, {"aggregate", "mean"}}));
+  plugin.optimizer<Pso>("pso_er", "1.0.0",
+                        "PSO with equal resampling: every position evaluated `samples` times, believed value = mean",
+                        er_schema());
+  plugin.optimizer<PsoOcba>(
+      "pso_ocba", "1.0.0",
+      "PSO with OCBA (Bartz-Beielstein et al. 2007): n0 samples per position, extra samples by OCBA", ocba_schema());
 }

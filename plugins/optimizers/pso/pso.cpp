@@ -15,6 +15,7 @@
 #include "pso.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 
 #include <fmt/format.h>
 
@@ -257,13 +258,12 @@ class Sampler {
   }
 
   /// Adds particle i's samples of the last `observe` into a history.
-  void add(Accumulator& h, const Aggregation& agg, const Eigen::VectorXd& mean, const Eigen::VectorXd& samples,
-           Eigen::Index i) const {
+  void add(Accumulator& h, const Eigen::VectorXd& mean, const Eigen::VectorXd& samples, Eigen::Index i) const {
     if (k_ == 1) {
-      h.add(agg, mean[i]);
+      h.add(mean[i]);
       return;
     }
-    for (int s = 0; s < k_; ++s) h.add(agg, samples[i * k_ + s]);
+    for (int s = 0; s < k_; ++s) h.add(samples[i * k_ + s]);
   }
 
   int k() const noexcept { return k_; }
@@ -371,214 +371,254 @@ Settings Settings::from_json(const nlohmann::json& p) {
   return s;
 }
 
-Pso::Pso(std::string name, const nlohmann::json& params) : name_(std::move(name)), s_(Settings::from_json(params)) {}
+Pso::Pso(const nlohmann::json& params, const std::string& name) : name_(name), s_(Settings::from_json(params)) {}
 
-void Pso::check(const ProblemInfo& info) const { check_problem(info); }
-
-void check_problem(const ProblemInfo& info) {
-  const Box* box = info.initialisation_box();
-  if (box == nullptr) {
-    throw ConfigError(
-        "needs a bounded problem or an initialisation box, and this problem has neither (bounds and init_box are "
-        "empty)");
-  }
-  if (info.dimension < 1 || box->size() != info.dimension) {
-    throw ConfigError(fmt::format("needs an initialisation box of the problem's dimension {}, got one of size {}",
-                                  info.dimension, box->size()));
-  }
-  for (Eigen::Index j = 0; j < box->size(); ++j) {
-    if (!std::isfinite(box->lower[j]) || !std::isfinite(box->upper[j]) || box->lower[j] > box->upper[j]) {
-      throw ConfigError(
-          fmt::format("needs a finite initialisation box with lower <= upper, got [{}, {}] in dimension {}",
-                      box->lower[j], box->upper[j], j));
-    }
-  }
-}
+void Pso::check(const ProblemInfo& info) const { require_initialisation_box(info); }
 
 void initialise(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Box& init, const Box* bounds, const Settings& s,
                 Rng& init_rng, Rng& algorithm) {
   const Eigen::Index d = x.rows();
   const Eigen::Index n = x.cols();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < d; ++j) x(j, i) = init_rng.uniform(init.lower[j], init.upper[j]);
-  }
+  sample_uniform(x, init, init_rng);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < d; ++j) {
       const double reach = (init.upper[j] - init.lower[j]) * s.v_init;
       v(j, i) = algorithm.uniform(-reach, reach);
     }
   }
-  if (bounds != nullptr) {
-    // An initialisation box wider than the bounds must not start particles outside.
-    x = x.cwiseMax(bounds->lower.replicate(1, n)).cwiseMin(bounds->upper.replicate(1, n));
-  }
+  // An initialisation box wider than the bounds must not start particles outside.
+  if (bounds != nullptr) clamp_into(x, *bounds);
 }
 
-OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
-  const ProblemInfo& info = objective.info();
-  check(info);
-  const Box& init = *info.initialisation_box();
-  const Box* bounds = info.bounds ? &*info.bounds : nullptr;
-  const Sense sense = info.sense;
-  const Eigen::Index d = info.dimension;
-  const Eigen::Index n = s_.swarm_size;
-  const Aggregation& agg = s_.aggregate;
+namespace {
 
-  // --- everything the loop uses, allocated once -----------------------------
-  Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
-  Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
-  Eigen::VectorXd fx(n), fp(n), believed(n);
-  Sampler sampler(d, n, s_.samples);
-  const bool asynchronous = s_.update == Update::asynchronous;
-  const bool follow_positions = s_.neighbourhood_best == Attractor::position;
-  const Eigen::VectorXd vmax = velocity_limit(init, s_);
-  // Synchronous moves towards positions need the positions before the move.
-  Eigen::MatrixXd before(follow_positions && !asynchronous ? d : 0, follow_positions && !asynchronous ? n : 0);
-  // Asynchronous updates evaluate one particle at a time.
-  Sampler single(d, 1, s_.samples);
-  Eigen::MatrixXd one(asynchronous ? d : 0, asynchronous ? 1 : 0);
-  // The position's observation (f1, its samples s1) and the personal best's (f2, s2).
-  Eigen::VectorXd f1(1), s1(s_.samples > 1 ? s_.samples : 0), f2(1), s2(s_.samples > 1 ? s_.samples : 0);
-  // Every sample of the positions' and the personal bests' last batches (k > 1 only).
-  Eigen::VectorXd sx(s_.samples > 1 ? n * s_.samples : 0), sp(s_.reevaluate && s_.samples > 1 ? n * s_.samples : 0);
-  std::vector<int> nbest(static_cast<std::size_t>(n), 0);
-  std::vector<Accumulator> history(s_.reevaluate ? static_cast<std::size_t>(n) : 0);
-  if (s_.reevaluate && agg.needs_history()) {
-    // A personal best is re-evaluated at most once per iteration; beyond this
-    // cap (millions of evaluations) the lists grow amortised instead.
-    const std::int64_t longest = objective.budget() / std::max<std::int64_t>(1, 2 * n) + 2;
-    for (auto& h : history) h.reserve(agg, static_cast<std::size_t>(std::min<std::int64_t>(longest, 1 << 16)));
-  }
-
-  // --- initial swarm: positions from the init stream, the rest from algorithm
-  initialise(x, v, init, bounds, s_, ctx.init, ctx.algorithm);
-
-  OptimizerResult result;
-  auto finish = [&](Eigen::Index m, const char* why) {
-    OptimizerResult done = finish_run(std::move(result), p, believed, m, init, sense, why);
-    hood.annotate(done.message);
-    return done;
-  };
-  auto report = [&](Eigen::Index positions) {
-    const Eigen::Index b = best_index(believed, n, sense);
-    ctx.observer.on_iteration(
-        {result.iterations, objective.used(), p.col(b), believed[b], believed.mean(), fx.head(positions).mean()});
-  };
-  auto stop_reason = [&]() {
-    return objective.stopped() && objective.remaining() > 0 ? "evaluation failed" : "budget exhausted";
-  };
-
-  // --- iteration 0: the initial positions become the personal bests ---------
-  const EvalResult first = sampler.observe(objective, x, fx, sx);
-  hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
-  const Eigen::Index m0 = first.evaluated;
-  if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
-  p = x;
-  believed.head(m0) = fx.head(m0);
-  believed.tail(n - m0).setConstant(worst_value(sense));
-  for (Eigen::Index i = 0; i < m0 && s_.reevaluate; ++i) {
-    auto& h = history[static_cast<std::size_t>(i)];
-    h.reset();
-    sampler.add(h, agg, fx, sx, i);
-    believed[i] = h.value(agg, sense);
-  }
-  result.iterations = 0;  // reported as iteration 0; `iterations` counts the moves after it
-  if (!first.ok()) {
-    // Partial swarm: the unevaluated particles have no personal best to report.
-    const Eigen::Index b = best_index(believed, m0, sense);
-    ctx.observer.on_iteration(
-        {result.iterations, objective.used(), p.col(b), believed[b], believed.head(m0).mean(), fx.head(m0).mean()});
-    return finish(m0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
-  }
-  report(n);
-
-  // A better observation replaces particle i's personal best.
-  auto compare = [&](Eigen::Index i, const Eigen::VectorXd& f, const Eigen::VectorXd& samples, Eigen::Index at,
-                     const Sampler& from) {
-    if (!noisebench::better(sense, f[at], believed[i])) return;
-    p.col(i) = x.col(i);
-    if (s_.reevaluate) {
-      auto& h = history[static_cast<std::size_t>(i)];
-      h.reset();
-      from.add(h, agg, f, samples, at);
-      believed[i] = h.value(agg, sense);
-    } else {
-      believed[i] = f[at];
+/// One run of the swarm: its state, allocated once, and the phases of an
+/// iteration. Order within an iteration (pso.hpp): move, evaluate positions,
+/// re-evaluate personal bests, compare and replace.
+class SwarmRun {
+ public:
+  SwarmRun(const Settings& s, Objective& objective, RunContext& ctx)
+      : s_(s),
+        objective_(objective),
+        ctx_(ctx),
+        init_(require_initialisation_box(objective.info())),
+        bounds_(objective.info().bounds ? &*objective.info().bounds : nullptr),
+        sense_(objective.info().sense),
+        d_(objective.info().dimension),
+        n_(s.swarm_size),
+        asynchronous_(s.update == Update::asynchronous),
+        follow_positions_(s.neighbourhood_best == Attractor::position),
+        hood_(s.topology, static_cast<int>(n_), s.neighbours, s.neighbourhood_self),
+        x_(d_, n_),
+        v_(d_, n_),
+        p_(d_, n_),
+        fx_(n_),
+        fp_(n_),
+        believed_(n_),
+        sampler_(d_, n_, s.samples),
+        vmax_(velocity_limit(init_, s)),
+        // Synchronous moves towards positions need the positions before the move.
+        before_(follow_positions_ && !asynchronous_ ? d_ : 0, follow_positions_ && !asynchronous_ ? n_ : 0),
+        // Asynchronous updates evaluate one particle at a time.
+        single_(d_, 1, s.samples),
+        one_(asynchronous_ ? d_ : 0, asynchronous_ ? 1 : 0),
+        f1_(1),
+        s1_(s.samples > 1 ? s.samples : 0),
+        f2_(1),
+        s2_(s.samples > 1 ? s.samples : 0),
+        sx_(s.samples > 1 ? n_ * s.samples : 0),
+        sp_(s.reevaluate && s.samples > 1 ? n_ * s.samples : 0),
+        nbest_(static_cast<std::size_t>(n_), 0),
+        history_(s.reevaluate ? static_cast<std::size_t>(n_) : 0, Accumulator(s.aggregate)) {
+    if (s.reevaluate && s.aggregate.needs_history()) {
+      // A personal best is re-evaluated at most once per iteration; beyond this
+      // cap (millions of evaluations) the lists grow amortised instead.
+      const std::int64_t longest = objective.budget() / std::max<std::int64_t>(1, 2 * n_) + 2;
+      for (auto& h : history_) h.reserve(static_cast<std::size_t>(std::min<std::int64_t>(longest, 1 << 16)));
     }
-  };
+  }
 
-  // --- asynchronous: particle by particle, move, evaluate, re-evaluate, compare
-  // Particle i's neighbourhood best is chosen just before it moves, from the
-  // bests as they are after particles 0 .. i-1 of this iteration.
-  while (asynchronous && !objective.stopped()) {
+  OptimizerResult run() {
+    // Positions from the init stream, the rest from the algorithm stream.
+    initialise(x_, v_, init_, bounds_, s_, ctx_.init, ctx_.algorithm);
+    const EvalResult first = initial_iteration();
+    if (first.evaluated == 0)
+      return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
+    if (!first.ok()) {
+      // Partial swarm: the unevaluated particles have no personal best to report.
+      const Eigen::Index m0 = first.evaluated;
+      const Eigen::Index b = best_index(believed_, m0, sense_);
+      ctx_.observer.on_iteration({result_.iterations, objective_.used(), p_.col(b), believed_[b],
+                                  believed_.head(m0).mean(), fx_.head(m0).mean()});
+      return finish(m0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
+    }
+    report(n_);
+    if (asynchronous_) {
+      while (!objective_.stopped() && asynchronous_iteration()) {
+      }
+    } else {
+      while (!objective_.stopped() && synchronous_iteration()) {
+      }
+    }
+    return finish(n_, objective_.stopped() && objective_.remaining() > 0 ? "evaluation failed" : "budget exhausted");
+  }
+
+ private:
+  /// Iteration 0: evaluates the initial positions, which become the personal bests.
+  EvalResult initial_iteration() {
+    const EvalResult first = sampler_.observe(objective_, x_, fx_, sx_);
+    hood_.observe(objective_, s_.samples, Neighbourhood::Update::replace);
+    const Eigen::Index m0 = first.evaluated;
+    if (m0 == 0) return first;
+    p_ = x_;
+    believed_.head(m0) = fx_.head(m0);
+    believed_.tail(n_ - m0).setConstant(worst_value(sense_));
+    for (Eigen::Index i = 0; i < m0 && s_.reevaluate; ++i) {
+      auto& h = history_[static_cast<std::size_t>(i)];
+      h.reset();
+      sampler_.add(h, fx_, sx_, i);
+      believed_[i] = h.value(sense_);
+    }
+    result_.iterations = 0;  // reported as iteration 0; `iterations` counts the moves after it
+    return first;
+  }
+
+  /// Particle by particle: choose its neighbourhood best from the bests as
+  /// they are after particles 0 .. i-1, move, evaluate, re-evaluate, compare.
+  /// Returns false when the run is over.
+  bool asynchronous_iteration() {
     Eigen::Index m = 0;
     bool more = true;
-    for (Eigen::Index i = 0; i < n && more; ++i) {
-      nbest[static_cast<std::size_t>(i)] = follow_positions ? hood.best_of(static_cast<int>(i), fx, sense)
-                                                            : hood.best_of(static_cast<int>(i), believed, sense);
-      move_particles(x, v, p, follow_positions ? x : p, nbest, s_, bounds, vmax, ctx.algorithm, i, i + 1);
-      one.col(0) = x.col(i);
-      const EvalResult moved = single.observe(objective, one, f1, s1);
+    for (Eigen::Index i = 0; i < n_ && more; ++i) {
+      nbest_[static_cast<std::size_t>(i)] = follow_positions_ ? hood_.best_of(static_cast<int>(i), fx_, sense_)
+                                                              : hood_.best_of(static_cast<int>(i), believed_, sense_);
+      move_particles(x_, v_, p_, follow_positions_ ? x_ : p_, nbest_, s_, bounds_, vmax_, ctx_.algorithm, i, i + 1);
+      one_.col(0) = x_.col(i);
+      const EvalResult moved = single_.observe(objective_, one_, f1_, s1_);
       if (moved.evaluated == 0) {
         more = false;
         break;
       }
-      fx[i] = f1[0];
+      fx_[i] = f1_[0];
       ++m;
       more = moved.ok();
-      if (s_.reevaluate && more && !objective.stopped()) {
-        one.col(0) = p.col(i);
-        const EvalResult again = single.observe(objective, one, f2, s2);
-        if (again.evaluated == 1) {
-          auto& h = history[static_cast<std::size_t>(i)];
-          single.add(h, agg, f2, s2, 0);
-          believed[i] = h.value(agg, sense);
-        }
-        more = again.ok();
-      }
-      compare(i, f1, s1, 0, single);
-      if (objective.stopped()) more = false;
+      if (s_.reevaluate && more && !objective_.stopped()) more = reevaluate_one(i);
+      compare(i, f1_, s1_, 0, single_);
+      if (objective_.stopped()) more = false;
     }
-    if (m == 0) break;
-    ++result.iterations;
+    if (m == 0) return false;
+    ++result_.iterations;
     report(m);
-    if (!more) break;
+    return more;
   }
 
-  // --- iterations 1, 2, ...: move, evaluate, re-evaluate, compare -----------
-  while (!asynchronous && !objective.stopped()) {
-    if (follow_positions) {
-      hood.best(fx, sense, nbest);
-      before = x;
-      move_particles(x, v, p, before, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
-    } else {
-      hood.best(believed, sense, nbest);
-      move_particles(x, v, p, p, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
+  /// Re-evaluates particle i's personal best alone. Returns false when the run is over.
+  bool reevaluate_one(Eigen::Index i) {
+    one_.col(0) = p_.col(i);
+    const EvalResult again = single_.observe(objective_, one_, f2_, s2_);
+    if (again.evaluated == 1) {
+      auto& h = history_[static_cast<std::size_t>(i)];
+      single_.add(h, f2_, s2_, 0);
+      believed_[i] = h.value(sense_);
     }
+    return again.ok();
+  }
 
-    const EvalResult moved = sampler.observe(objective, x, fx, sx);
-    hood.observe(objective, s_.samples, Neighbourhood::Update::replace);
+  /// The whole swarm: move, evaluate, re-evaluate, compare. Returns false when the run is over.
+  bool synchronous_iteration() {
+    move_swarm();
+    const EvalResult moved = sampler_.observe(objective_, x_, fx_, sx_);
+    hood_.observe(objective_, s_.samples, Neighbourhood::Update::replace);
     const Eigen::Index m = moved.evaluated;
-    if (m == 0) break;
+    if (m == 0) return false;
     bool more = moved.ok();
-
-    if (s_.reevaluate && more && !objective.stopped()) {
-      const EvalResult again = sampler.observe(objective, p, fp, sp);
-      hood.observe(objective, s_.samples, Neighbourhood::Update::unite);
-      for (Eigen::Index i = 0; i < again.evaluated; ++i) {
-        auto& h = history[static_cast<std::size_t>(i)];
-        sampler.add(h, agg, fp, sp, i);
-        believed[i] = h.value(agg, sense);
-      }
-      more = again.ok();
-    }
-
-    for (Eigen::Index i = 0; i < m; ++i) compare(i, fx, sx, i, sampler);
-    ++result.iterations;
+    if (s_.reevaluate && more && !objective_.stopped()) more = reevaluate_all();
+    for (Eigen::Index i = 0; i < m; ++i) compare(i, fx_, sx_, i, sampler_);
+    ++result_.iterations;
     report(m);
-    if (!more) break;
+    return more;
   }
-  return finish(n, stop_reason());
+
+  void move_swarm() {
+    if (follow_positions_) {
+      hood_.best(fx_, sense_, nbest_);
+      before_ = x_;
+      move_particles(x_, v_, p_, before_, nbest_, s_, bounds_, vmax_, ctx_.algorithm, 0, n_);
+    } else {
+      hood_.best(believed_, sense_, nbest_);
+      move_particles(x_, v_, p_, p_, nbest_, s_, bounds_, vmax_, ctx_.algorithm, 0, n_);
+    }
+  }
+
+  /// Re-evaluates every personal best as one batch. Returns false when the run is over.
+  bool reevaluate_all() {
+    const EvalResult again = sampler_.observe(objective_, p_, fp_, sp_);
+    hood_.observe(objective_, s_.samples, Neighbourhood::Update::unite);
+    for (Eigen::Index i = 0; i < again.evaluated; ++i) {
+      auto& h = history_[static_cast<std::size_t>(i)];
+      sampler_.add(h, fp_, sp_, i);
+      believed_[i] = h.value(sense_);
+    }
+    return again.ok();
+  }
+
+  /// A better observation replaces particle i's personal best.
+  void compare(Eigen::Index i, const Eigen::VectorXd& f, const Eigen::VectorXd& samples, Eigen::Index at,
+               const Sampler& from) {
+    if (!noisebench::better(sense_, f[at], believed_[i])) return;
+    p_.col(i) = x_.col(i);
+    if (s_.reevaluate) {
+      auto& h = history_[static_cast<std::size_t>(i)];
+      h.reset();
+      from.add(h, f, samples, at);
+      believed_[i] = h.value(sense_);
+    } else {
+      believed_[i] = f[at];
+    }
+  }
+
+  void report(Eigen::Index positions) {
+    const Eigen::Index b = best_index(believed_, n_, sense_);
+    ctx_.observer.on_iteration(
+        {result_.iterations, objective_.used(), p_.col(b), believed_[b], believed_.mean(), fx_.head(positions).mean()});
+  }
+
+  OptimizerResult finish(Eigen::Index m, const char* why) {
+    OptimizerResult done = finish_run(std::move(result_), p_, believed_, m, init_, sense_, why);
+    hood_.annotate(done.message);
+    return done;
+  }
+
+  const Settings& s_;
+  Objective& objective_;
+  RunContext& ctx_;
+  const Box& init_;
+  const Box* bounds_;
+  Sense sense_;
+  Eigen::Index d_, n_;
+  bool asynchronous_, follow_positions_;
+  Neighbourhood hood_;
+  Eigen::MatrixXd x_, v_, p_;           // positions, velocities, personal bests
+  Eigen::VectorXd fx_, fp_, believed_;  // observed values of x and p, believed values of p
+  Sampler sampler_;
+  Eigen::VectorXd vmax_;
+  Eigen::MatrixXd before_;
+  Sampler single_;
+  Eigen::MatrixXd one_;
+  // The position's observation (f1, its samples s1) and the personal best's (f2, s2).
+  Eigen::VectorXd f1_, s1_, f2_, s2_;
+  // Every sample of the positions' and the personal bests' last batches (k > 1 only).
+  Eigen::VectorXd sx_, sp_;
+  std::vector<int> nbest_;
+  std::vector<Accumulator> history_;
+  OptimizerResult result_;
+};
+
+}  // namespace
+
+OptimizerResult Pso::run(Objective& objective, RunContext& ctx) {
+  check(objective.info());
+  return SwarmRun(s_, objective, ctx).run();
 }
 
 }  // namespace noisebench::pso

@@ -114,10 +114,6 @@ Schema schema();
 /// pso_er's schema: schema() plus `samples` (default 5).
 Schema er_schema();
 
-/// Refuses a problem without bounds and without an initialisation box, or
-/// whose initialisation box is not finite and ordered (throws ConfigError).
-void check_problem(const ProblemInfo& info);
-
 /// Positions uniform in the initialisation box (from `init`, particle by
 /// particle), velocities uniform in +-(upper - lower) v_init (from
 /// `algorithm`), positions clamped into the bounds when there are any.
@@ -161,7 +157,7 @@ OptimizerResult finish_run(OptimizerResult result, const Eigen::MatrixXd& p, con
 class Pso final : public Optimizer {
  public:
   /// `name` is the component name, used in messages.
-  Pso(std::string name, const nlohmann::json& params);
+  Pso(const nlohmann::json& params, const std::string& name);
 
   /// Refuses a problem without bounds and without an initialisation box, or
   /// whose initialisation box is not finite and ordered.

@@ -10,6 +10,7 @@
 #include "pso_ocba.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 
 #include <fmt/format.h>
 
@@ -86,8 +87,8 @@ Schema ocba_schema() {
   return s;
 }
 
-PsoOcba::PsoOcba(std::string name, const nlohmann::json& params)
-    : name_(std::move(name)), s_(Settings::from_json(params)), o_(OcbaSettings::from_json(params)) {
+PsoOcba::PsoOcba(const nlohmann::json& params, const std::string& name)
+    : name_(name), s_(Settings::from_json(params)), o_(OcbaSettings::from_json(params)) {
   if (s_.topology == Topology::proximity) {
     throw ParameterError(name_ +
                          ": topology must be ring, global or von_neumann (proximity is for pso, pso_min, "
@@ -113,171 +114,230 @@ PsoOcba::PsoOcba(std::string name, const nlohmann::json& params)
   }
 }
 
-OptimizerResult PsoOcba::run(Objective& objective, RunContext& ctx) {
-  const ProblemInfo& info = objective.info();
-  check_problem(info);
-  const Box& init = *info.initialisation_box();
-  const Box* bounds = info.bounds ? &*info.bounds : nullptr;
-  const Sense sense = info.sense;
-  const Eigen::Index d = info.dimension;
-  const Eigen::Index n = s_.swarm_size;
-  const Eigen::Index n0 = o_.initial_samples;
-  const bool by_neighbourhood = o_.scope == OcbaScope::neighbourhood && s_.topology != Topology::global;
+namespace {
 
-  // --- everything the loop uses, allocated once -----------------------------
-  const Neighbourhood hood(s_.topology, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self);
-  const Eigen::VectorXd vmax = velocity_limit(init, s_);
-  std::vector<std::vector<int>> lists;
-  if (by_neighbourhood) {
-    lists.reserve(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      lists.push_back(neighbours(s_.topology, i, static_cast<int>(n), s_.neighbours, s_.neighbourhood_self));
+/// One run of PSO-OCBA: the swarm, the samples' statistics, OCBA's
+/// buffers (all allocated by the constructor) and the phases of an iteration.
+class OcbaRun {
+ public:
+  OcbaRun(const Settings& s, const OcbaSettings& o, Objective& objective, RunContext& ctx)
+      : s_(s),
+        o_(o),
+        objective_(objective),
+        ctx_(ctx),
+        init_(require_initialisation_box(objective.info())),
+        bounds_(objective.info().bounds ? &*objective.info().bounds : nullptr),
+        sense_(objective.info().sense),
+        d_(objective.info().dimension),
+        n_(s.swarm_size),
+        n0_(o.initial_samples),
+        by_neighbourhood_(o.scope == OcbaScope::neighbourhood && s.topology != Topology::global),
+        hood_(s.topology, static_cast<int>(n_), s.neighbours, s.neighbourhood_self),
+        vmax_(velocity_limit(init_, s)),
+        x_(d_, n_),
+        v_(d_, n_),
+        p_(d_, n_),
+        believed_(n_),
+        fx_(n_),
+        nbest_(static_cast<std::size_t>(n_), 0),
+        pos_(static_cast<std::size_t>(n_)),
+        best_(static_cast<std::size_t>(n_)),
+        first_batch_(d_, n_ * n0_),
+        first_values_(n_ * n0_),
+        extra_batch_(d_, std::max<std::int64_t>(1, std::min(o.increment, o.extra_samples))),
+        extra_values_(extra_batch_.cols()),
+        cmean_(2 * static_cast<std::size_t>(n_)),
+        cvar_(cmean_.size()),
+        ccount_(cmean_.size()),
+        cextra_(cmean_.size()),
+        ocba_(cmean_.size()) {
+    if (by_neighbourhood_) {
+      lists_.reserve(static_cast<std::size_t>(n_));
+      for (int i = 0; i < n_; ++i) {
+        lists_.push_back(neighbours(s.topology, i, static_cast<int>(n_), s.neighbours, s.neighbourhood_self));
+      }
     }
+    cand_.reserve(cmean_.size());
   }
-  Eigen::MatrixXd x(d, n), v(d, n), p(d, n);
-  Eigen::VectorXd believed(n), fx(n);  // personal bests' and positions' sample means
-  std::vector<int> nbest(static_cast<std::size_t>(n), 0);
-  std::vector<Stats> pos(static_cast<std::size_t>(n)), best(static_cast<std::size_t>(n));
-  Eigen::MatrixXd first_batch(d, n * n0);
-  Eigen::VectorXd first_values(n * n0);
-  const std::int64_t widest = std::max<std::int64_t>(1, std::min(o_.increment, o_.extra_samples));
-  Eigen::MatrixXd extra_batch(d, widest);
-  Eigen::VectorXd extra_values(widest);
-  const std::size_t most = 2 * static_cast<std::size_t>(n);
-  std::vector<int> cand;  // candidate c < n: position c; c >= n: personal best c - n
-  cand.reserve(most);
-  std::vector<double> cmean(most), cvar(most);
-  std::vector<std::int64_t> ccount(most), cextra(most);
-  Ocba ocba(most);
-  std::int64_t turn = 0;  // neighbourhood scope: whose neighbourhood the next increment serves
 
-  initialise(x, v, init, bounds, s_, ctx.init, ctx.algorithm);
-
-  auto stats_of = [&](int c) -> Stats& {
-    return c < n ? pos[static_cast<std::size_t>(c)] : best[static_cast<std::size_t>(c - n)];
-  };
-  auto point_of = [&](int c) { return c < n ? x.col(c) : p.col(c - n); };
-
-  // n0 samples of every position in one particle-major batch; returns the
-  // number of particles with all n0 samples (the first ones).
-  auto sample_positions = [&](EvalResult& r) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index s = 0; s < n0; ++s) first_batch.col(i * n0 + s) = x.col(i);
+  OptimizerResult run() {
+    initialise(x_, v_, init_, bounds_, s_, ctx_.init, ctx_.algorithm);
+    // Iteration 0: OCBA among the initial positions, which become the personal bests.
+    EvalResult first;
+    const Eigen::Index m0 = sample_positions(first);
+    if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
+    if (first.ok() && o_.ocba_at_start) spend_extra(m0, false);
+    p_ = x_;
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      best_[static_cast<std::size_t>(i)] = i < m0 ? pos_[static_cast<std::size_t>(i)] : Stats{};
+      believed_[i] = i < m0 ? best_[static_cast<std::size_t>(i)].mean : worst_value(sense_);
     }
-    r = objective.evaluate(first_batch, first_values);
-    const Eigen::Index full = r.evaluated / n0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Stats& st = pos[static_cast<std::size_t>(i)];
+    result_.iterations = 0;
+    report(m0, m0);
+    if (m0 < n_) return finish(m0, stop_reason());
+    while (!objective_.stopped() && iteration()) {
+    }
+    return finish(n_, stop_reason());
+  }
+
+ private:
+  /// Move, sample, allocate, compare. Returns false when the run is over.
+  bool iteration() {
+    hood_.best(believed_, sense_, nbest_);
+    move_particles(x_, v_, p_, p_, nbest_, s_, bounds_, vmax_, ctx_.algorithm, 0, n_);
+    EvalResult moved;
+    const Eigen::Index m = sample_positions(moved);
+    if (m == 0) return false;
+    if (moved.ok()) spend_extra(m, true);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Stats& st = pos_[static_cast<std::size_t>(i)];
+      if (!noisebench::better(sense_, st.mean, believed_[i])) continue;
+      p_.col(i) = x_.col(i);
+      best_[static_cast<std::size_t>(i)] = st;
+      believed_[i] = st.mean;
+    }
+    ++result_.iterations;
+    report(n_, m);
+    return moved.ok();
+  }
+
+  /// n0 samples of every position in one particle-major batch; returns the
+  /// number of particles with all n0 samples (the first ones).
+  Eigen::Index sample_positions(EvalResult& r) {
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      for (Eigen::Index s = 0; s < n0_; ++s) first_batch_.col(i * n0_ + s) = x_.col(i);
+    }
+    r = objective_.evaluate(first_batch_, first_values_);
+    const Eigen::Index full = r.evaluated / n0_;
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      Stats& st = pos_[static_cast<std::size_t>(i)];
       st = Stats{};
       if (i < full) {
-        for (Eigen::Index s = 0; s < n0; ++s) st.add(first_values[i * n0 + s]);
+        for (Eigen::Index s = 0; s < n0_; ++s) st.add(first_values_[i * n0_ + s]);
       }
-      fx[i] = i < full ? st.mean : kNaN;
+      fx_[i] = i < full ? st.mean : kNaN;
     }
     return full;
-  };
+  }
 
-  // The iteration's extra samples, increment by increment. `complete`: the
-  // positions that compete; `with_bests`: personal bests are candidates too.
-  auto spend_extra = [&](Eigen::Index complete, bool with_bests) {
+  /// The iteration's extra samples, increment by increment. `complete`: the
+  /// positions that compete; `with_bests`: personal bests are candidates too.
+  void spend_extra(Eigen::Index complete, bool with_bests) {
     std::int64_t left = o_.extra_samples;
     Eigen::Index idle = 0;  // neighbourhoods in a row that had nothing uncertain
-    while (left > 0 && !objective.stopped()) {
+    while (left > 0 && !objective_.stopped()) {
       const std::int64_t delta = std::min(o_.increment, left);
-      cand.clear();
-      auto push = [&](int i) {
-        if (i < complete) cand.push_back(i);
-        if (with_bests) cand.push_back(static_cast<int>(n) + i);
-      };
-      if (by_neighbourhood) {
-        for (int i : lists[static_cast<std::size_t>(turn % n)]) push(i);
-        ++turn;
-      } else {
-        for (int i = 0; i < n; ++i) push(i);
-      }
-      const std::size_t k = cand.size();
-      for (std::size_t j = 0; j < k; ++j) {
-        const Stats& st = stats_of(cand[j]);
-        cmean[j] = st.mean;
-        cvar[j] = std::max(st.variance(), o_.variance_floor);
-        ccount[j] = st.n;
-      }
-      const std::int64_t got =
-          ocba.allocate({cmean.data(), k}, {cvar.data(), k}, {ccount.data(), k}, delta, sense, {cextra.data(), k});
+      gather_candidates(complete, with_bests);
+      const std::size_t k = cand_.size();
+      const std::int64_t got = ocba_.allocate({cmean_.data(), k}, {cvar_.data(), k}, {ccount_.data(), k}, delta, sense_,
+                                              {cextra_.data(), k});
       if (got == 0) {
         // Nothing uncertain: with one allocation over the swarm, nothing left to do
         // this iteration; by neighbourhood, only once every neighbourhood said so.
-        if (!by_neighbourhood || ++idle >= n) break;
+        if (!by_neighbourhood_ || ++idle >= n_) break;
         continue;
       }
       idle = 0;
-      Eigen::Index col = 0;
-      for (std::size_t j = 0; j < k; ++j) {
-        for (std::int64_t e = 0; e < cextra[j]; ++e) extra_batch.col(col++) = point_of(cand[j]);
-      }
-      const EvalResult r = objective.evaluate(extra_batch.leftCols(delta), extra_values.head(delta));
-      col = 0;
-      for (std::size_t j = 0; j < k; ++j) {
-        Stats& st = stats_of(cand[j]);
-        for (std::int64_t e = 0; e < cextra[j]; ++e, ++col) {
-          if (col < r.evaluated) st.add(extra_values[col]);
-        }
-      }
+      const bool ok = sample_extra(k, delta);
       left -= delta;
-      if (!r.ok()) break;
+      if (!ok) break;
     }
-    for (Eigen::Index i = 0; i < complete; ++i) fx[i] = pos[static_cast<std::size_t>(i)].mean;
-  };
-
-  OptimizerResult result;
-  auto finish = [&](Eigen::Index m, const char* why) {
-    return finish_run(std::move(result), p, believed, m, init, sense, why);
-  };
-  auto report = [&](Eigen::Index members, Eigen::Index positions) {
-    const Eigen::Index b = best_index(believed, members, sense);
-    ctx.observer.on_iteration({result.iterations, objective.used(), p.col(b), believed[b],
-                               believed.head(members).mean(), fx.head(positions).mean()});
-  };
-  auto stop_reason = [&]() {
-    return objective.stopped() && objective.remaining() > 0 ? "evaluation failed" : "budget exhausted";
-  };
-
-  // --- iteration 0: OCBA among the initial positions, which become the personal bests
-  EvalResult first;
-  const Eigen::Index m0 = sample_positions(first);
-  if (m0 == 0) return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
-  if (first.ok() && o_.ocba_at_start) spend_extra(m0, false);
-  p = x;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    best[static_cast<std::size_t>(i)] = i < m0 ? pos[static_cast<std::size_t>(i)] : Stats{};
-    believed[i] = i < m0 ? best[static_cast<std::size_t>(i)].mean : worst_value(sense);
+    for (Eigen::Index i = 0; i < complete; ++i) fx_[i] = pos_[static_cast<std::size_t>(i)].mean;
   }
-  result.iterations = 0;
-  report(m0, m0);
-  if (m0 < n) return finish(m0, stop_reason());
 
-  // --- iterations 1, 2, ...: move, sample, allocate, compare ----------------
-  while (!objective.stopped()) {
-    hood.best(believed, sense, nbest);
-    move_particles(x, v, p, p, nbest, s_, bounds, vmax, ctx.algorithm, 0, n);
-
-    EvalResult moved;
-    const Eigen::Index m = sample_positions(moved);
-    if (m == 0) break;
-    if (moved.ok()) spend_extra(m, true);
-
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const Stats& st = pos[static_cast<std::size_t>(i)];
-      if (!noisebench::better(sense, st.mean, believed[i])) continue;
-      p.col(i) = x.col(i);
-      best[static_cast<std::size_t>(i)] = st;
-      believed[i] = st.mean;
+  /// The candidates of the next increment (the swarm, or the next
+  /// neighbourhood in turn) and their means, variances and counts.
+  void gather_candidates(Eigen::Index complete, bool with_bests) {
+    cand_.clear();
+    auto push = [&](int i) {
+      if (i < complete) cand_.push_back(i);
+      if (with_bests) cand_.push_back(static_cast<int>(n_) + i);
+    };
+    if (by_neighbourhood_) {
+      for (int i : lists_[static_cast<std::size_t>(turn_ % n_)]) push(i);
+      ++turn_;
+    } else {
+      for (int i = 0; i < n_; ++i) push(i);
     }
-    ++result.iterations;
-    report(n, m);
-    if (!moved.ok()) break;
+    for (std::size_t j = 0; j < cand_.size(); ++j) {
+      const Stats& st = stats_of(cand_[j]);
+      cmean_[j] = st.mean;
+      cvar_[j] = std::max(st.variance(), o_.variance_floor);
+      ccount_[j] = st.n;
+    }
   }
-  return finish(n, stop_reason());
+
+  /// Evaluates the samples OCBA allotted to the k candidates (delta in all)
+  /// as one batch. Returns false when an evaluation did not happen.
+  bool sample_extra(std::size_t k, std::int64_t delta) {
+    Eigen::Index col = 0;
+    for (std::size_t j = 0; j < k; ++j) {
+      for (std::int64_t e = 0; e < cextra_[j]; ++e) extra_batch_.col(col++) = point_of(cand_[j]);
+    }
+    const EvalResult r = objective_.evaluate(extra_batch_.leftCols(delta), extra_values_.head(delta));
+    col = 0;
+    for (std::size_t j = 0; j < k; ++j) {
+      Stats& st = stats_of(cand_[j]);
+      for (std::int64_t e = 0; e < cextra_[j]; ++e, ++col) {
+        if (col < r.evaluated) st.add(extra_values_[col]);
+      }
+    }
+    return r.ok();
+  }
+
+  /// Candidate c < N is position c; c >= N is personal best c - N.
+  Stats& stats_of(int c) {
+    return c < n_ ? pos_[static_cast<std::size_t>(c)] : best_[static_cast<std::size_t>(c - n_)];
+  }
+  Eigen::MatrixXd::ColXpr point_of(int c) { return c < n_ ? x_.col(c) : p_.col(c - n_); }
+
+  void report(Eigen::Index members, Eigen::Index positions) {
+    const Eigen::Index b = best_index(believed_, members, sense_);
+    ctx_.observer.on_iteration({result_.iterations, objective_.used(), p_.col(b), believed_[b],
+                                believed_.head(members).mean(), fx_.head(positions).mean()});
+  }
+
+  const char* stop_reason() const {
+    return objective_.stopped() && objective_.remaining() > 0 ? "evaluation failed" : "budget exhausted";
+  }
+
+  OptimizerResult finish(Eigen::Index m, const char* why) {
+    return finish_run(std::move(result_), p_, believed_, m, init_, sense_, why);
+  }
+
+  const Settings& s_;
+  const OcbaSettings& o_;
+  Objective& objective_;
+  RunContext& ctx_;
+  const Box& init_;
+  const Box* bounds_;
+  Sense sense_;
+  Eigen::Index d_, n_, n0_;
+  bool by_neighbourhood_;
+  const Neighbourhood hood_;
+  const Eigen::VectorXd vmax_;
+  std::vector<std::vector<int>> lists_;  // neighbourhood scope: each particle's neighbours
+  Eigen::MatrixXd x_, v_, p_;
+  Eigen::VectorXd believed_, fx_;  // personal bests' and positions' sample means
+  std::vector<int> nbest_;
+  std::vector<Stats> pos_, best_;
+  Eigen::MatrixXd first_batch_;
+  Eigen::VectorXd first_values_;
+  Eigen::MatrixXd extra_batch_;
+  Eigen::VectorXd extra_values_;
+  std::vector<int> cand_;  // candidate c < n: position c; c >= n: personal best c - n
+  std::vector<double> cmean_, cvar_;
+  std::vector<std::int64_t> ccount_, cextra_;
+  Ocba ocba_;
+  std::int64_t turn_ = 0;  // neighbourhood scope: whose neighbourhood the next increment serves
+  OptimizerResult result_;
+};
+
+}  // namespace
+
+OptimizerResult PsoOcba::run(Objective& objective, RunContext& ctx) {
+  check(objective.info());
+  return OcbaRun(s_, o_, objective, ctx).run();
 }
 
 }  // namespace noisebench::pso

@@ -35,6 +35,7 @@
 #include "ocba.hpp"
 #include "pso.hpp"
 
+#include <noisebench/initialisation.hpp>
 #include <noisebench/optimizer.hpp>
 #include <noisebench/params.hpp>
 
@@ -68,9 +69,9 @@ class PsoOcba final : public Optimizer {
  public:
   /// Throws ParameterError for `reevaluate: true` or an aggregate other than
   /// mean (OCBA decides the re-sampling and compares sample means).
-  PsoOcba(std::string name, const nlohmann::json& params);
+  PsoOcba(const nlohmann::json& params, const std::string& name);
 
-  void check(const ProblemInfo& info) const override { check_problem(info); }
+  void check(const ProblemInfo& info) const override { require_initialisation_box(info); }
   OptimizerResult run(Objective& objective, RunContext& context) override;
 
   const Settings& settings() const noexcept { return s_; }

@@ -2,9 +2,11 @@
 // initialisation box (its bounds, for bounded problems) and recommends the
 // best observed point so far. Under noise its recommendation is the luckiest
 // sample, which is exactly the failure the noise-resistant methods address.
-#include <noisebench/error.hpp>
+#include <noisebench/initialisation.hpp>
 #include <noisebench/optimizer.hpp>
 #include <noisebench/plugin.hpp>
+
+#include <string>
 
 namespace {
 
@@ -15,18 +17,13 @@ using noisebench::RunContext;
 
 class RandomSearch final : public noisebench::Optimizer {
  public:
-  explicit RandomSearch(const nlohmann::json& p) : batch_(p.at("batch_size").get<int>()) {}
+  RandomSearch(const nlohmann::json& p, const std::string& /*component*/) : batch_(p.at("batch_size").get<int>()) {}
 
-  void check(const ProblemInfo& info) const override {
-    if (info.initialisation_box() == nullptr) {
-      throw noisebench::ConfigError("random_search needs a bounded problem or an initialisation box");
-    }
-  }
+  void check(const ProblemInfo& info) const override { noisebench::require_initialisation_box(info); }
 
   OptimizerResult run(Objective& objective, RunContext& ctx) override {
     const ProblemInfo& info = objective.info();
-    check(info);
-    const noisebench::Box& box = *info.initialisation_box();
+    const noisebench::Box& box = noisebench::require_initialisation_box(info);
     const int d = info.dimension;
     Eigen::MatrixXd x(d, batch_);
     Eigen::VectorXd f(batch_);
@@ -35,9 +32,7 @@ class RandomSearch final : public noisebench::Optimizer {
     r.believed = noisebench::worst_value(info.sense);
     bool any = false;
     while (!objective.stopped()) {
-      for (Eigen::Index j = 0; j < x.cols(); ++j) {
-        for (int i = 0; i < d; ++i) x(i, j) = ctx.algorithm.uniform(box.lower[i], box.upper[i]);
-      }
+      noisebench::sample_uniform(x, box, ctx.algorithm);
       const auto res = objective.evaluate(x, f);
       if (res.evaluated == 0) break;
       for (Eigen::Index j = 0; j < res.evaluated; ++j) {

@@ -96,7 +96,9 @@ TEST(NloptParams, ProblemWithoutAnyBoxIsRefused) {
       opt->check(p.info());
       ADD_FAILURE() << "accepted a problem without bounds or initialisation box";
     } catch (const noisebench::Error& e) {
-      EXPECT_THAT(std::string(e.what()), HasSubstr("nlopt: needs a bounded problem or an initialisation box")) << a;
+      EXPECT_THAT(std::string(e.what()),
+                  HasSubstr("optimizer 'nlopt': needs a bounded problem or an initialisation box,"))
+          << a;
     }
   }
 }
