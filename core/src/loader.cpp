@@ -219,62 +219,65 @@ void Registry::load_directory(const fs::path& dir) {
   for (const auto& f : files) load_library(f);
 }
 
-void Registry::load_library(const fs::path& file) {
-  std::error_code ec;
-  const fs::path path = fs::weakly_canonical(file, ec);
-  if (std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end()) return;
-  if (!fs::exists(path)) throw PluginLoadError(fmt::format("{}: no such plugin library", file.string()));
+namespace {
 
+boost::dll::shared_library open_library(const fs::path& path) {
   boost::dll::shared_library lib;
   try {
     lib.load(path.string(), boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
     throw PluginLoadError(fmt::format("{}: cannot load library: {}", path.string(), e.what()));
   }
+  return lib;
+}
+
+/// NOISEBENCH_PLUGIN defines the entry symbol as a data object holding a
+/// pointer to a function in the same library. Anything else (a missing
+/// symbol, a plain function of that name, a pointer elsewhere) is refused
+/// before it is called or dereferenced.
+void check_entry_symbol(const boost::dll::shared_library& lib, const fs::path& path) {
   if (!lib.has(NOISEBENCH_ENTRY_SYMBOL)) {
     throw PluginLoadError(
         fmt::format("{}: not a noisebench plugin (no entry symbol '{}'; define one with "
                     "NOISEBENCH_PLUGIN)",
                     path.string(), NOISEBENCH_ENTRY_SYMBOL));
   }
-  // NOISEBENCH_PLUGIN defines the entry symbol as a data object holding a
-  // pointer to a function in the same library. Anything else (a plain
-  // function of that name, a pointer elsewhere) is refused before it is
-  // called or dereferenced.
-  {
-    void* address = ::dlsym(lib.native(), NOISEBENCH_ENTRY_SYMBOL);
-    Dl_info where{};
-    void* entry_symbol = nullptr;
-    if (address == nullptr || ::dladdr1(address, &where, &entry_symbol, RTLD_DL_SYMENT) == 0 ||
-        entry_symbol == nullptr) {
-      throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' cannot be inspected)",
-                                        path.string(), NOISEBENCH_ENTRY_SYMBOL));
-    }
-    const auto* symbol = static_cast<const ElfW(Sym)*>(entry_symbol);
-    const unsigned type = ELF64_ST_TYPE(symbol->st_info);
-    if (type == STT_FUNC || type == STT_GNU_IFUNC) {
-      throw PluginLoadError(
-          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is a function, not the "
-                      "data alias NOISEBENCH_PLUGIN defines; define the plugin with "
-                      "NOISEBENCH_PLUGIN)",
-                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
-    }
-    if (type != STT_OBJECT || symbol->st_size < sizeof(void*)) {
-      throw PluginLoadError(
-          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is not a pointer to the "
-                      "entry function; define the plugin with NOISEBENCH_PLUGIN)",
-                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
-    }
-    void* target = nullptr;
-    std::memcpy(&target, address, sizeof target);
-    Dl_info in{};
-    if (target == nullptr || ::dladdr(target, &in) == 0 || in.dli_fbase != where.dli_fbase) {
-      throw PluginLoadError(
-          fmt::format("{}: not a noisebench plugin (its entry symbol '{}' does not point into the "
-                      "library; define the plugin with NOISEBENCH_PLUGIN)",
-                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
-    }
+  void* address = ::dlsym(lib.native(), NOISEBENCH_ENTRY_SYMBOL);
+  Dl_info where{};
+  void* entry_symbol = nullptr;
+  if (address == nullptr || ::dladdr1(address, &where, &entry_symbol, RTLD_DL_SYMENT) == 0 || entry_symbol == nullptr) {
+    throw PluginLoadError(fmt::format("{}: not a noisebench plugin (its entry symbol '{}' cannot be inspected)",
+                                      path.string(), NOISEBENCH_ENTRY_SYMBOL));
   }
+  const auto* symbol = static_cast<const ElfW(Sym)*>(entry_symbol);
+  const unsigned type = ELF64_ST_TYPE(symbol->st_info);
+  if (type == STT_FUNC || type == STT_GNU_IFUNC) {
+    throw PluginLoadError(
+        fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is a function, not the "
+                    "data alias NOISEBENCH_PLUGIN defines; define the plugin with "
+                    "NOISEBENCH_PLUGIN)",
+                    path.string(), NOISEBENCH_ENTRY_SYMBOL));
+  }
+  if (type != STT_OBJECT || symbol->st_size < sizeof(void*)) {
+    throw PluginLoadError(
+        fmt::format("{}: not a noisebench plugin (its entry symbol '{}' is not a pointer to the "
+                    "entry function; define the plugin with NOISEBENCH_PLUGIN)",
+                    path.string(), NOISEBENCH_ENTRY_SYMBOL));
+  }
+  void* target = nullptr;
+  std::memcpy(&target, address, sizeof target);
+  Dl_info in{};
+  if (target == nullptr || ::dladdr(target, &in) == 0 || in.dli_fbase != where.dli_fbase) {
+    throw PluginLoadError(
+        fmt::format("{}: not a noisebench plugin (its entry symbol '{}' does not point into the "
+                    "library; define the plugin with NOISEBENCH_PLUGIN)",
+                    path.string(), NOISEBENCH_ENTRY_SYMBOL));
+  }
+}
+
+/// Calls the entry symbol and checks the descriptor's ABI version (its first
+/// member, read before anything else), size and toolchain.
+const noisebench_descriptor* read_descriptor(const boost::dll::shared_library& lib, const fs::path& path) {
   auto entry = lib.get_alias<const noisebench_descriptor*()>(NOISEBENCH_ENTRY_SYMBOL);
   const noisebench_descriptor* d = entry();
   if (d == nullptr) throw PluginLoadError(fmt::format("{}: the entry symbol returned no descriptor", path.string()));
@@ -295,26 +298,47 @@ void Registry::load_library(const fs::path& file) {
     throw PluginLoadError(fmt::format("{}: the plugin could not describe itself: {}", path.string(), d->error));
   }
 
+  return d;
+}
+
+/// One component of the descriptor, as plain data.
+ComponentInfo describe_component(const noisebench_component& c, std::uint32_t i, const noisebench_descriptor& d,
+                                 const fs::path& path) {
+  ComponentInfo info;
+  if (c.kind < 1 || c.kind > 3) {
+    throw PluginLoadError(fmt::format("{}: component {} has unknown kind {}", path.string(), i, c.kind));
+  }
+  info.kind = static_cast<ComponentKind>(c.kind);
+  info.name = c.name;
+  info.version = c.version;
+  info.description = c.description;
+  try {
+    info.schema = Schema::from_json(json::parse(c.schema_json));
+  } catch (const std::exception& e) {
+    throw PluginLoadError(
+        fmt::format("{}: component '{}' has an invalid schema: {}", path.string(), info.name, e.what()));
+  }
+  info.library = path;
+  info.library_sdk_version = d.sdk_version;
+  return info;
+}
+
+}  // namespace
+
+void Registry::load_library(const fs::path& file) {
+  std::error_code ec;
+  const fs::path path = fs::weakly_canonical(file, ec);
+  if (std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end()) return;
+  if (!fs::exists(path)) throw PluginLoadError(fmt::format("{}: no such plugin library", file.string()));
+  boost::dll::shared_library lib = open_library(path);
+  check_entry_symbol(lib, path);
+  const noisebench_descriptor* d = read_descriptor(lib, path);
+
   auto handle = std::make_shared<const LoadedLibrary>(std::move(lib), d);
   std::vector<Entry> found;
   for (std::uint32_t i = 0; i < d->component_count; ++i) {
     const noisebench_component& c = d->components[i];
-    ComponentInfo info;
-    if (c.kind < 1 || c.kind > 3) {
-      throw PluginLoadError(fmt::format("{}: component {} has unknown kind {}", path.string(), i, c.kind));
-    }
-    info.kind = static_cast<ComponentKind>(c.kind);
-    info.name = c.name;
-    info.version = c.version;
-    info.description = c.description;
-    try {
-      info.schema = Schema::from_json(json::parse(c.schema_json));
-    } catch (const std::exception& e) {
-      throw PluginLoadError(
-          fmt::format("{}: component '{}' has an invalid schema: {}", path.string(), info.name, e.what()));
-    }
-    info.library = path;
-    info.library_sdk_version = d->sdk_version;
+    ComponentInfo info = describe_component(c, i, *d, path);
     if (const auto* other = find(info.name); other != nullptr) {
       throw PluginLoadError(fmt::format("duplicate component name '{}': provided by {} and by {}", info.name,
                                         other->library.string(), path.string()));

@@ -278,17 +278,12 @@ void PagmoOptimizer::check(const ProblemInfo& info) const {
   }
 }
 
-OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
-  const ProblemInfo& info = objective.info();
-  check(info);
-  const Settings& s = settings_;
-  const AlgorithmSpec& a = *s.algorithm;
-  const bool stochastic = s.stochastic_for(info);
-  const Setup setup{s.population_size(), info.dimension, info.bounds.has_value(), stochastic};
-  const Box& box = info.bounds ? *info.bounds : *info.initialisation_box();
-  const std::int64_t per_generation = std::max<std::int64_t>(1, a.per_generation(setup, s.options));
+namespace {
 
-  Bridge b;
+/// The bridge between pagmo2's fitness calls and the Objective for one run.
+void prepare_bridge(Bridge& b, Objective& objective, RunContext& ctx, const Box& box, const Setup& setup,
+                    std::int64_t per_generation, std::int64_t report_every) {
+  const ProblemInfo& info = objective.info();
   b.objective = &objective;
   b.observer = &ctx.observer;
   b.sign = info.sense == Sense::maximize ? -1.0 : 1.0;
@@ -297,61 +292,16 @@ OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
   b.best_x = 0.5 * (box.lower + box.upper);
   b.initial = setup.population;
   b.per_gen = per_generation;
-  b.period = per_generation * s.report_every;
+  b.period = per_generation * report_every;
   b.next_report = b.initial;
   b.used0 = objective.used();
+}
 
-  OptimizerResult out;
-  const SerialTbb serial;
-  std::optional<pagmo::population> pop;
-  const unsigned population_seed = pagmo_seed(ctx.init);
-  std::int64_t evolves = 0;
-  try {
-    pagmo::problem prob = make_problem(b, box, stochastic);
-    pop.emplace(prob, Batch{&b}, static_cast<pagmo::population::size_type>(setup.population), population_seed);
-    while (!objective.stopped()) {
-      const std::int64_t remaining = objective.remaining();
-      // Whole generations first; the rest (less than one) by a last call
-      // that the budget cuts.
-      const std::uint64_t amount =
-          a.budget == BudgetKind::fevals
-              ? static_cast<std::uint64_t>(remaining)
-              : static_cast<std::uint64_t>(std::max<std::int64_t>(1, remaining / per_generation));
-      pagmo::algorithm algo;
-      try {
-        algo = a.make(s.options, setup, amount, pagmo_seed(ctx.algorithm));
-      } catch (const std::invalid_argument& e) {
-        throw EvaluationError("pagmo2 refused the settings of " + a.name + ": " + reason(e));
-      }
-      if (a.batch && !stochastic) attach_batch(algo, b);
-      const std::int64_t before = objective.used();
-      pagmo::population next = algo.evolve(*pop);
-      ++evolves;
-      pop = std::move(next);
-      if (objective.used() == before) {
-        out.message = "pagmo2's stopping rule ended the run before the budget";
-        break;
-      }
-    }
-  } catch (const Stop&) {
-    // The budget is spent (or an evaluation failed): pop holds the last
-    // population pagmo2 returned.
-  } catch (const std::invalid_argument& e) {
-    throw EvaluationError("pagmo2's " + a.name + " failed: " + reason(e));
-  }
-  if (b.count != b.reported) b.report();
-  if (out.message.empty()) {
-    out.message = b.failed ? "stopped: an evaluation failed" : "budget exhausted";
-  }
-  out.message += " (" + std::to_string(evolves) + " completed evolve calls)";
-
-  if (b.any) {
-    out.recommendation = b.best_x;
-    out.believed = b.sign * b.best;
-  } else {
-    out.recommendation = b.best_x;  // the box's centre, never evaluated
-    out.believed = kNaN;
-  }
+/// The recommendation (the best point evaluated) and the last population
+/// pagmo2 returned (or the recommendation alone when there is none).
+void fill_result(OptimizerResult& out, const Bridge& b, const std::optional<pagmo::population>& pop) {
+  out.recommendation = b.best_x;  // without evaluations: the box's centre, never evaluated
+  out.believed = b.any ? b.sign * b.best : kNaN;
   if (pop) {
     const auto& xs = pop->get_x();
     const auto& fs = pop->get_f();
@@ -366,6 +316,76 @@ OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
     out.population_believed = Eigen::VectorXd::Constant(1, out.believed);
   }
   out.iterations = std::max<std::int64_t>(0, b.iteration);
+}
+
+/// Calls pagmo2's evolve until the budget is spent or the algorithm's own
+/// stopping rule ends the run (then `message` says so); returns the number
+/// of completed evolve calls. `pop` holds the last population pagmo2 returned.
+std::int64_t evolve_until_budget(const Settings& s, Objective& objective, RunContext& ctx, Bridge& b,
+                                 std::optional<pagmo::population>& pop, const Setup& setup, std::int64_t per_generation,
+                                 std::string& message) {
+  const AlgorithmSpec& a = *s.algorithm;
+  const Box& box = objective.info().bounds ? *objective.info().bounds : *objective.info().initialisation_box();
+  std::int64_t evolves = 0;
+  try {
+    pagmo::problem prob = make_problem(b, box, setup.stochastic);
+    pop.emplace(prob, Batch{&b}, static_cast<pagmo::population::size_type>(setup.population), pagmo_seed(ctx.init));
+    while (!objective.stopped()) {
+      const std::int64_t remaining = objective.remaining();
+      // Whole generations first; the rest (less than one) by a last call
+      // that the budget cuts.
+      const std::uint64_t amount =
+          a.budget == BudgetKind::fevals
+              ? static_cast<std::uint64_t>(remaining)
+              : static_cast<std::uint64_t>(std::max<std::int64_t>(1, remaining / per_generation));
+      pagmo::algorithm algo;
+      try {
+        algo = a.make(s.options, setup, amount, pagmo_seed(ctx.algorithm));
+      } catch (const std::invalid_argument& e) {
+        throw EvaluationError("pagmo2 refused the settings of " + a.name + ": " + reason(e));
+      }
+      if (a.batch && !setup.stochastic) attach_batch(algo, b);
+      const std::int64_t before = objective.used();
+      pagmo::population next = algo.evolve(*pop);
+      ++evolves;
+      pop = std::move(next);
+      if (objective.used() == before) {
+        message = "pagmo2's stopping rule ended the run before the budget";
+        break;
+      }
+    }
+  } catch (const Stop&) {
+    // The budget is spent (or an evaluation failed): pop holds the last
+    // population pagmo2 returned.
+  } catch (const std::invalid_argument& e) {
+    throw EvaluationError("pagmo2's " + a.name + " failed: " + reason(e));
+  }
+  return evolves;
+}
+
+}  // namespace
+
+OptimizerResult PagmoOptimizer::run(Objective& objective, RunContext& ctx) {
+  const ProblemInfo& info = objective.info();
+  check(info);
+  const Settings& s = settings_;
+  const bool stochastic = s.stochastic_for(info);
+  const Setup setup{s.population_size(), info.dimension, info.bounds.has_value(), stochastic};
+  const Box& box = info.bounds ? *info.bounds : *info.initialisation_box();
+  const std::int64_t per_generation = std::max<std::int64_t>(1, s.algorithm->per_generation(setup, s.options));
+
+  Bridge b;
+  prepare_bridge(b, objective, ctx, box, setup, per_generation, s.report_every);
+  OptimizerResult out;
+  const SerialTbb serial;
+  std::optional<pagmo::population> pop;
+  const std::int64_t evolves = evolve_until_budget(s, objective, ctx, b, pop, setup, per_generation, out.message);
+  if (b.count != b.reported) b.report();
+  if (out.message.empty()) {
+    out.message = b.failed ? "stopped: an evaluation failed" : "budget exhausted";
+  }
+  out.message += " (" + std::to_string(evolves) + " completed evolve calls)";
+  fill_result(out, b, pop);
   return out;
 }
 

@@ -221,16 +221,15 @@ void Khepera::use_filler(std::size_t slot) noexcept { drivers_[slot] = obstacle_
 
 void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
   if (x.rows() != kDimension) {
-    throw EvaluationError("khepera: candidates must have 22 rows, got " + std::to_string(x.rows()));
+    throw EvaluationError("candidates must have 22 rows, got " + std::to_string(x.rows()));
   }
   if (out.size() != x.cols()) {
-    throw EvaluationError("khepera: expected " + std::to_string(x.cols()) + " output values, got " +
-                          std::to_string(out.size()));
+    throw EvaluationError("expected " + std::to_string(x.cols()) + " output values, got " + std::to_string(out.size()));
   }
   for (Eigen::Index c = 0; c < x.cols(); ++c) {
     // NaN weights would make NaN wheel speeds; this is an optimizer bug to report, not a fitness.
     if (!x.col(c).allFinite()) {
-      throw EvaluationError("khepera: candidate " + std::to_string(c) + " has a non-finite weight");
+      throw EvaluationError("candidate " + std::to_string(c) + " has a non-finite weight");
     }
   }
   const auto count = static_cast<std::size_t>(x.cols());
@@ -361,9 +360,9 @@ class Recorder final : public StepObserver {
 
 json Khepera::trajectory(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng) {
   if (x.size() != kDimension) {
-    throw EvaluationError("khepera: a candidate must have 22 weights, got " + std::to_string(x.size()));
+    throw EvaluationError("a candidate must have 22 weights, got " + std::to_string(x.size()));
   }
-  if (!x.allFinite()) throw EvaluationError("khepera: the candidate has a non-finite weight");
+  if (!x.allFinite()) throw EvaluationError("the candidate has a non-finite weight");
   const std::size_t n = sim_.robot_count();
   // The episode evaluate() would run for a batch of one: the candidate in
   // slot 0, the obstacle (scenario 2) or fillers (scenario 3) elsewhere.
@@ -414,9 +413,9 @@ json Khepera::trajectory(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng) {
 void Khepera::record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) {
   const json t = trajectory(x, rng);
   std::ofstream file(path);
-  if (!file) throw EvaluationError("khepera: cannot write the trajectory to " + path);
+  if (!file) throw EvaluationError("cannot write the trajectory to " + path);
   file << t.dump() << '\n';
-  if (!file) throw EvaluationError("khepera: cannot write the trajectory to " + path);
+  if (!file) throw EvaluationError("cannot write the trajectory to " + path);
 }
 
 }  // namespace noisebench::khepera
