@@ -98,6 +98,9 @@ class NeuralController final : public Controller {
 
  private:
   std::array<double, kWeightCount> weights_{};
+  // The same weights as (left, right) pairs, weight by weight: act() computes
+  // both neurons' sums at once, one pair per operation.
+  alignas(16) std::array<double, kWeightCount> pairs_{};
   double initial_output_;
   double y_left_ = 0.5, y_right_ = 0.5;
 };
