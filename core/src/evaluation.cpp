@@ -46,55 +46,93 @@ BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, 
 
 // This is the path of every evaluation of every run (one call per point for
 // optimizers that evaluate one at a time): nothing is allocated, no message
-// is formatted and no value is written twice unless something fails.
+// is formatted and no value is written twice unless something fails. What is
+// not the usual case (a failed run, a malformed batch, a spent budget, an
+// exception) is handled out of line, so that this stays a short function.
 EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) noexcept {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Index cols = x.cols();
-  has_graph_ = false;
-  if (failed_) {
-    out.setConstant(kNaN);
-    return {0, EvalStatus::failed};
-  }
-  if (x.rows() != info_.dimension || out.size() != cols) {
-    out.setConstant(kNaN);
-    failed_ = true;
-    failure_ = fmt::format("optimizer passed a batch of {}x{} candidates with {} outputs; the problem has dimension {}",
-                           x.rows(), cols, out.size(), info_.dimension);
-    return {0, EvalStatus::failed};
-  }
   const std::int64_t left = budget_ - used_;
-  if (left <= 0) {
-    out.setConstant(kNaN);
-    return {0, EvalStatus::budget_exhausted};
+  graph_ = Graph::none;
+  if (failed_ || x.rows() != info_.dimension || out.size() != cols || left <= 0) [[unlikely]] {
+    return refuse(x, out);
   }
   // NaN first, so that an entry the problem leaves unwritten fails the
   // finiteness check instead of passing on what the buffer held.
-  out.setConstant(kNaN);
+  out.setConstant(std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Index n = cols <= left ? cols : static_cast<Eigen::Index>(left);
   try {
-    if (cols <= left) {
+    if (n == cols) {
       // The whole batch: the caller's views as they are, no narrower copies.
       observe(x, out);
     } else {
-      observe(x.leftCols(static_cast<Eigen::Index>(left)), out.head(static_cast<Eigen::Index>(left)));
+      observe(x.leftCols(n), out.head(n));
     }
   } catch (const std::exception& e) {
-    failed_ = true;
-    failure_ = e.what();
-    has_graph_ = false;
-    out.setConstant(kNaN);
-    return {0, EvalStatus::failed};
+    return fail(e.what(), out);
   }
-  const Eigen::Index n = cols <= left ? cols : static_cast<Eigen::Index>(left);
   used_ += n;
   ++batches_;
+  graph_ = Graph::pending;
   return {n, n == cols ? EvalStatus::ok : EvalStatus::budget_exhausted};
+}
+
+[[gnu::noinline, gnu::cold]] EvalResult BudgetedObjective::refuse(const CandidatesRef& x, ValuesRef out) noexcept {
+  out.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (failed_) return {0, EvalStatus::failed};
+  if (x.rows() != info_.dimension || out.size() != x.cols()) {
+    failed_ = true;
+    try {
+      failure_ =
+          fmt::format("optimizer passed a batch of {}x{} candidates with {} outputs; the problem has dimension {}",
+                      x.rows(), x.cols(), out.size(), info_.dimension);
+    } catch (...) {
+      failure_ = "optimizer passed a malformed batch";
+    }
+    return {0, EvalStatus::failed};
+  }
+  return {0, EvalStatus::budget_exhausted};
+}
+
+[[gnu::noinline, gnu::cold]] EvalResult BudgetedObjective::fail(const char* why, ValuesRef out) noexcept {
+  failed_ = true;
+  try {
+    failure_ = why;
+  } catch (...) {
+    failure_.clear();
+  }
+  graph_ = Graph::none;
+  out.setConstant(std::numeric_limits<double>::quiet_NaN());
+  return {0, EvalStatus::failed};
 }
 
 void BudgetedObjective::observe(const CandidatesRef& x, ValuesRef values) {
   problem_.evaluate(x, values, problem_rng_);
-  has_graph_ = problem_.neighbourhood(graph_);
   check_finite(values, "problem");
   if (!noise_.empty()) noise_.apply(x, values, noise_rng_);
+}
+
+const NeighbourhoodGraph* BudgetedObjective::neighbourhood() const noexcept {
+  if (graph_ == Graph::pending) fetch_graph();
+  return graph_ == Graph::published ? &graph_data_ : nullptr;
+}
+
+void BudgetedObjective::settle() const noexcept {
+  if (graph_ == Graph::pending) fetch_graph();
+}
+
+void BudgetedObjective::fetch_graph() const noexcept {
+  try {
+    graph_ = problem_.neighbourhood(graph_data_) ? Graph::published : Graph::none;
+  } catch (const std::exception& e) {
+    // The next evaluate() reports the failure; the batch itself was observed.
+    graph_ = Graph::none;
+    failed_ = true;
+    try {
+      failure_ = e.what();
+    } catch (...) {
+      failure_.clear();
+    }
+  }
 }
 
 }  // namespace noisebench

@@ -18,7 +18,8 @@ std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{:.17g
 /// noise-free value where the problem has one.
 class TraceObserver final : public Observer {
  public:
-  TraceObserver(Problem& problem, const ProblemInfo& info) : problem_(problem), info_(info), f_(1) {
+  TraceObserver(Problem& problem, const ProblemInfo& info, const BudgetedObjective& objective)
+      : problem_(problem), info_(info), objective_(objective), f_(1) {
     csv_ = "iteration,evaluations,true_value,believed,population_mean,positions_mean\n";
   }
 
@@ -26,6 +27,8 @@ class TraceObserver final : public Observer {
     double truth = std::numeric_limits<double>::quiet_NaN();
     if (info_.has_true_value && r.recommendation.size() == info_.dimension) {
       try {
+        // The latest batch's graph first: this evaluation may change it.
+        objective_.settle();
         problem_.evaluate_true(r.recommendation, f_);
         truth = f_[0];
       } catch (const std::exception& e) {
@@ -46,6 +49,7 @@ class TraceObserver final : public Observer {
  private:
   Problem& problem_;
   const ProblemInfo& info_;
+  const BudgetedObjective& objective_;
   Eigen::VectorXd f_;
   std::string csv_;
   std::string error_;
@@ -88,7 +92,7 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     }
     auto optimizer = registry.create_optimizer(cell.optimizer.plugin, cell.optimizer.params);
     BudgetedObjective objective(*problem, info, noise, cell.budget, problem_rng, noise_rng);
-    TraceObserver trace(*problem, info);
+    TraceObserver trace(*problem, info, objective);
     RunContext context{init, algorithm, trace};
 
     OptimizerResult result = optimizer->run(objective, context);

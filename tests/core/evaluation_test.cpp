@@ -213,3 +213,86 @@ TEST(CheckFinite, PassesFiniteValuesAndNamesTheFirstBadOne) {
     EXPECT_STREQ(e.what(), "problem (assessment) returned -inf for candidate 1 of the batch");
   }
 }
+
+namespace {
+
+/// Publishes a graph over each batch (column 0 linked to the last), or
+/// throws, counting the times it is asked; its noise-free evaluation
+/// changes what it would publish next, as a simulator's may.
+class Graphing final : public Problem {
+ public:
+  ProblemInfo info() const override {
+    ProblemInfo i;
+    i.dimension = 1;
+    return i;
+  }
+  void evaluate(const CandidatesRef& x, ValuesRef out, Rng&) override {
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = x(0, j);
+    nodes = static_cast<std::size_t>(x.cols());
+  }
+  void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = x(0, j);
+    nodes = 1;
+  }
+  bool neighbourhood(NeighbourhoodGraph& out) const override {
+    ++asked;
+    if (fail) throw EvaluationError("no graph today");
+    out.reset(nodes);
+    if (nodes > 1) out.connect(0, nodes - 1);
+    return true;
+  }
+  std::size_t nodes = 0;
+  mutable int asked = 0;
+  bool fail = false;
+};
+
+}  // namespace
+
+TEST(Objective, TheGraphIsAskedForOnlyWhenWantedAndIsTheLatestBatchs) {
+  Graphing p;
+  NoiseStack none;
+  Rng r1(1), r2(2);
+  BudgetedObjective obj(p, p.info(), none, 100, r1, r2);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(1, 4, 1.0);
+  Eigen::VectorXd f(4);
+  // Batches nobody asks about cost the problem no call.
+  ASSERT_TRUE(obj.evaluate(x, f).ok());
+  ASSERT_TRUE(obj.evaluate(x, f).ok());
+  EXPECT_EQ(p.asked, 0);
+  const NeighbourhoodGraph* g = obj.neighbourhood();
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->size(), 4u);
+  EXPECT_EQ(g->edge_count(), 1u);
+  // Asked once per batch, however often the optimizer looks.
+  EXPECT_EQ(obj.neighbourhood(), g);
+  EXPECT_EQ(p.asked, 1);
+  // The trace's noise-free evaluation comes after settle(): the graph stays
+  // the batch's, not the one the problem would publish after it.
+  ASSERT_TRUE(obj.evaluate(x.leftCols(3), f.head(3)).ok());
+  obj.settle();
+  EXPECT_EQ(p.asked, 2);
+  Eigen::VectorXd t(1);
+  p.evaluate_true(x.leftCols(1), t);
+  ASSERT_NE(obj.neighbourhood(), nullptr);
+  EXPECT_EQ(obj.neighbourhood()->size(), 3u);
+  EXPECT_EQ(p.asked, 2);
+}
+
+TEST(Objective, AGraphThatThrowsFailsTheRunWithItsMessage) {
+  Graphing p;
+  p.fail = true;
+  NoiseStack none;
+  Rng r1(1), r2(2);
+  BudgetedObjective obj(p, p.info(), none, 100, r1, r2);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(1, 2, 1.0);
+  Eigen::VectorXd f(2);
+  ASSERT_TRUE(obj.evaluate(x, f).ok());
+  EXPECT_EQ(obj.neighbourhood(), nullptr);
+  EXPECT_TRUE(obj.failed());
+  EXPECT_EQ(obj.failure(), "no graph today");
+  EXPECT_TRUE(obj.stopped());
+  const EvalResult r = obj.evaluate(x, f);
+  EXPECT_EQ(r.status, EvalStatus::failed);
+  EXPECT_EQ(r.evaluated, 0);
+  EXPECT_EQ(obj.used(), 2);
+}

@@ -52,8 +52,15 @@ class BudgetedObjective final : public Objective {
   std::int64_t used() const noexcept override { return used_; }
   bool stopped() const noexcept override { return failed_ || used_ >= budget_; }
   EvalResult evaluate(const CandidatesRef& x, ValuesRef out) noexcept override;
-  /// The graph the problem published with the latest batch, or null.
-  const NeighbourhoodGraph* neighbourhood() const noexcept override { return has_graph_ ? &graph_ : nullptr; }
+  /// The graph the problem published with the latest batch, or null. It is
+  /// asked of the problem on the first call after the batch (most optimizers
+  /// never ask: their batches cost no call for it); a problem that throws
+  /// there fails the run from the next evaluate() on.
+  const NeighbourhoodGraph* neighbourhood() const noexcept override;
+  /// Fetches the latest batch's graph now if it is still to be asked for:
+  /// call before anything else uses the problem (another evaluation, such as
+  /// a trace's noise-free value, may change what it would publish).
+  void settle() const noexcept;
 
   /// True when an evaluation failed; `failure()` says why.
   bool failed() const noexcept { return failed_; }
@@ -70,13 +77,22 @@ class BudgetedObjective final : public Objective {
   std::int64_t batches_ = 0;
   Rng& problem_rng_;
   Rng& noise_rng_;
-  bool failed_ = false;
-  std::string failure_;
-  NeighbourhoodGraph graph_;
-  bool has_graph_ = false;
+  // A failed neighbourhood fetch (in a const call) fails the run too.
+  mutable bool failed_ = false;
+  mutable std::string failure_;
+  // The latest batch's graph: none, still to be asked for, or in graph_data_.
+  enum class Graph : unsigned char { none, pending, published };
+  mutable Graph graph_ = Graph::none;
+  mutable NeighbourhoodGraph graph_data_;
 
   // Problem, finiteness check, noise stack on a batch within the budget.
   void observe(const CandidatesRef& x, ValuesRef values);
+  // A batch not evaluated: the run failed before, the batch is malformed
+  // (which fails the run), or the budget is spent.
+  EvalResult refuse(const CandidatesRef& x, ValuesRef out) noexcept;
+  // The batch threw `why`: the run fails.
+  EvalResult fail(const char* why, ValuesRef out) noexcept;
+  void fetch_graph() const noexcept;
 };
 
 namespace detail {

@@ -64,24 +64,9 @@ ProblemInfo TestFunction::info() const {
   return info;
 }
 
-void TestFunction::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/) { evaluate_true(x, out); }
+namespace {
 
-void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) {
-  if (x.rows() != dimension_) {
-    throw EvaluationError(fmt::format("candidates have {} rows, expected dimension {}", x.rows(), dimension_));
-  }
-  if (kind_ == Kind::griewank) {
-    const double inv = 1.0 / 4000.0;
-    for (Eigen::Index j = 0; j < x.cols(); ++j) {
-      const auto c = x.col(j).array();
-      out[j] = 1.0 + inv * c.square().sum() - (c * inv_sqrt_index_).cos().prod();
-    }
-    return;
-  }
-  evaluate_batch(kind_, x, out);
-}
-
-void evaluate_batch(Kind kind, const CandidatesRef& x, ValuesRef out) {
+[[gnu::always_inline]] inline void batch_values(Kind kind, const CandidatesRef& x, ValuesRef out) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   const Eigen::Index n = x.rows();
   const Eigen::Index m = x.cols();
@@ -124,5 +109,30 @@ void evaluate_batch(Kind kind, const CandidatesRef& x, ValuesRef out) {
     }
   }
 }
+
+}  // namespace
+
+// evaluate and evaluate_true share one body, inlined into both: a call less
+// on the path of every evaluation.
+[[gnu::always_inline]] inline void TestFunction::values(const CandidatesRef& x, ValuesRef out) const {
+  if (x.rows() != dimension_) {
+    throw EvaluationError(fmt::format("candidates have {} rows, expected dimension {}", x.rows(), dimension_));
+  }
+  if (kind_ == Kind::griewank) {
+    const double inv = 1.0 / 4000.0;
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      const auto c = x.col(j).array();
+      out[j] = 1.0 + inv * c.square().sum() - (c * inv_sqrt_index_).cos().prod();
+    }
+    return;
+  }
+  batch_values(kind_, x, out);
+}
+
+void TestFunction::evaluate(const CandidatesRef& x, ValuesRef out, Rng& /*rng*/) { values(x, out); }
+
+void TestFunction::evaluate_true(const CandidatesRef& x, ValuesRef out) { values(x, out); }
+
+void evaluate_batch(Kind kind, const CandidatesRef& x, ValuesRef out) { batch_values(kind, x, out); }
 
 }  // namespace noisebench::functions

@@ -37,6 +37,8 @@ class TestFunction final : public Problem {
   Kind kind() const noexcept { return kind_; }
 
  private:
+  void values(const CandidatesRef& x, ValuesRef out) const;
+
   Kind kind_;
   int dimension_;
   double lower_, upper_;
