@@ -28,6 +28,15 @@ if(NOISEBENCH_SANITIZE)
   # UBSan check stays on and aborts at the first report.
   add_compile_options(-fsanitize=${NOISEBENCH_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${NOISEBENCH_SANITIZE})
+  if(NOISEBENCH_SANITIZE MATCHES "address")
+    # Under AddressSanitizer Eigen stops counting on malloc's 16-byte
+    # alignment and allocates its own way, while uninstrumented code (libpagmo,
+    # a plugin built against an installed SDK) allocates the usual way: an
+    # Eigen object made on one side and freed on the other is then freed
+    # wrongly. The usual way on both sides (AddressSanitizer's malloc aligns
+    # to 16 bytes, as glibc's does).
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
   if(NOISEBENCH_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize=vptr -fno-sanitize-recover=undefined)
     add_link_options(-fno-sanitize=vptr)

@@ -37,10 +37,11 @@ struct Bridge {
   std::int64_t reported_at = 0;  // evaluations at the last report
   double window_sum = 0.0;       // observed values since the last report
   std::int64_t window_count = 0;
-  std::int64_t calls = 0;        // callbacks, evaluated or not
-  std::int64_t unevaluated = 0;  // callbacks after the stop, answered with +HUGE_VAL
-  std::int64_t outside = 0;      // candidates outside the bounds, answered with +HUGE_VAL
-  const Box* bounds = nullptr;   // the bounds NLopt was given, if any
+  std::int64_t calls = 0;              // callbacks, evaluated or not
+  std::int64_t unevaluated = 0;        // callbacks after the stop, answered with +HUGE_VAL
+  std::int64_t outside = 0;            // candidates outside the bounds, answered with +HUGE_VAL
+  const Box* bounds = nullptr;         // the bounds NLopt was given, if any
+  bool no_stop_in_first_call = false;  // see bridge_callback
   StopReason stop = StopReason::none;
   std::exception_ptr error;
 
@@ -104,7 +105,12 @@ double bridge_callback(unsigned n, const double* x, double* /*grad: null, deriva
     if (b.objective->used() - b.reported_at >= b.report_every) b.report();
     // Stop right after the last evaluation the budget allows, so that
     // algorithms which check maxeval only between iterations stop too.
-    if (b.objective->stopped()) b.halt(reason_of(*b.objective));
+    // Not inside the first call of NLopt's original DIRECT (GN_ORIG_DIRECT,
+    // GN_ORIG_DIRECT_L): stopped there, it goes on to read memory it never
+    // initialised (found by scripts/sanitize address with a budget of one
+    // evaluation). It is stopped at its next call instead, which evaluates
+    // nothing: the same evaluations, the same best point.
+    if (b.objective->stopped() && !(b.calls == 1 && b.no_stop_in_first_call)) b.halt(reason_of(*b.objective));
     return v;
   } catch (...) {
     b.error = std::current_exception();
@@ -308,6 +314,7 @@ OptimizerResult NloptOptimizer::run(Objective& objective, RunContext& ctx) {
   b.best_x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
   b.report_every = s.report_every;
   b.bounds = box;
+  b.no_stop_in_first_call = s.algorithm->id == nlopt::GN_ORIG_DIRECT || s.algorithm->id == nlopt::GN_ORIG_DIRECT_L;
   opt.set_min_objective(&bridge_callback, &b);
 
   OptimizerResult out;
