@@ -9,14 +9,17 @@ using namespace noisebench;
 
 namespace {
 
+/// The facts of the one-dimensional problems below.
+ProblemInfo one_dimensional() {
+  ProblemInfo i;
+  i.dimension = 1;
+  return i;
+}
+
 /// f(x) = x_0, counting calls; returns NaN for x_0 == 13.
 class Linear final : public Problem {
  public:
-  ProblemInfo info() const override {
-    ProblemInfo i;
-    i.dimension = 1;
-    return i;
-  }
+  ProblemInfo info() const override { return one_dimensional(); }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng&) override { evaluate_true(x, out); }
   void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
     ++calls;
@@ -127,11 +130,7 @@ namespace {
 /// Writes only the first value of each batch: breaks the Problem contract.
 class WritesFirstOnly final : public Problem {
  public:
-  ProblemInfo info() const override {
-    ProblemInfo i;
-    i.dimension = 1;
-    return i;
-  }
+  ProblemInfo info() const override { return one_dimensional(); }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng&) override {
     if (x.cols() > 0) out[0] = x(0, 0);
   }
@@ -221,11 +220,7 @@ namespace {
 /// changes what it would publish next, as a simulator's may.
 class Graphing final : public Problem {
  public:
-  ProblemInfo info() const override {
-    ProblemInfo i;
-    i.dimension = 1;
-    return i;
-  }
+  ProblemInfo info() const override { return one_dimensional(); }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng&) override {
     for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = x(0, j);
     nodes = static_cast<std::size_t>(x.cols());
