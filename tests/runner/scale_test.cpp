@@ -391,11 +391,18 @@ TEST(Scale, PluginFaultsFailOnlyTheirRuns) {
   ASSERT_EQ(soft_runs.size(), 6u);
   ASSERT_EQ(hard_runs.size(), 10u);
   for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(soft_runs[i], hard_runs[i]) << "isolation changes no value";
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer catches the fault, reports it and aborts
+  // (scripts/sanitize sets abort_on_error): the child dies of SIGABRT.
+  const std::string segfault = "crashed: signal 6 (SIGABRT)";
+#else
+  const std::string segfault = "crashed: signal 11 (SIGSEGV)";
+#endif
   const std::map<std::string, std::pair<std::string, std::string>> expected{
       {"good", {"ok", ""}},
       {"throws", {"failed", "problem 'faulty': evaluate failed: faulty: evaluate threw on purpose"}},
       {"nan", {"failed", "problem returned nan for candidate 0 of the batch"}},
-      {"segfault", {"crashed", "crashed: signal 11 (SIGSEGV)"}},
+      {"segfault", {"crashed", segfault}},
       {"abort", {"crashed", "crashed: signal 6 (SIGABRT)"}}};
   for (const auto& j : hard_runs) {
     const auto& [status, error] = expected.at(j.at("problem").get<std::string>());
