@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string_view>
+#include <utility>
 
 namespace noisebench {
 
@@ -80,26 +81,32 @@ EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) no
   out.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (failed_) return {0, EvalStatus::failed};
   if (x.rows() != info_.dimension || out.size() != x.cols()) {
-    failed_ = true;
+    std::string why;
     try {
-      failure_ =
-          fmt::format("optimizer passed a batch of {}x{} candidates with {} outputs; the problem has dimension {}",
-                      x.rows(), x.cols(), out.size(), info_.dimension);
+      why = fmt::format("optimizer passed a batch of {}x{} candidates with {} outputs; the problem has dimension {}",
+                        x.rows(), x.cols(), out.size(), info_.dimension);
     } catch (...) {
-      failure_ = "optimizer passed a malformed batch";
+      // Out of memory for the message: the run still fails, without it.
     }
+    fail_with(std::move(why));
     return {0, EvalStatus::failed};
   }
   return {0, EvalStatus::budget_exhausted};
 }
 
-[[gnu::noinline, gnu::cold]] EvalResult BudgetedObjective::fail(const char* why, ValuesRef out) noexcept {
+void BudgetedObjective::fail_with(std::string why) const noexcept {
   failed_ = true;
+  failure_ = std::move(why);
+}
+
+[[gnu::noinline, gnu::cold]] EvalResult BudgetedObjective::fail(const char* why, ValuesRef out) noexcept {
+  std::string message;
   try {
-    failure_ = why;
+    message = why;
   } catch (...) {
-    failure_.clear();
+    // Out of memory for the message: the run still fails, without it.
   }
+  fail_with(std::move(message));
   graph_ = Graph::none;
   out.setConstant(std::numeric_limits<double>::quiet_NaN());
   return {0, EvalStatus::failed};
@@ -112,27 +119,26 @@ void BudgetedObjective::observe(const CandidatesRef& x, ValuesRef values) {
 }
 
 const NeighbourhoodGraph* BudgetedObjective::neighbourhood() const noexcept {
-  if (graph_ == Graph::pending) fetch_graph();
+  settle();
   return graph_ == Graph::published ? &graph_data_ : nullptr;
 }
 
 void BudgetedObjective::settle() const noexcept {
-  if (graph_ == Graph::pending) fetch_graph();
-}
-
-void BudgetedObjective::fetch_graph() const noexcept {
+  if (graph_ != Graph::pending) return;
+  std::string why;
   try {
     graph_ = problem_.neighbourhood(graph_data_) ? Graph::published : Graph::none;
+    return;
   } catch (const std::exception& e) {
-    // The next evaluate() reports the failure; the batch itself was observed.
-    graph_ = Graph::none;
-    failed_ = true;
     try {
-      failure_ = e.what();
+      why = e.what();
     } catch (...) {
-      failure_.clear();
+      // Out of memory for the message: the run still fails, without it.
     }
   }
+  // The next evaluate() reports the failure; the batch itself was observed.
+  graph_ = Graph::none;
+  fail_with(std::move(why));
 }
 
 }  // namespace noisebench

@@ -92,7 +92,8 @@ class BudgetedObjective final : public Objective {
   EvalResult refuse(const CandidatesRef& x, ValuesRef out) noexcept;
   // The batch threw `why`: the run fails.
   EvalResult fail(const char* why, ValuesRef out) noexcept;
-  void fetch_graph() const noexcept;
+  // Marks the run failed with `why` (a moved string: nothing can throw).
+  void fail_with(std::string why) const noexcept;
 };
 
 namespace detail {

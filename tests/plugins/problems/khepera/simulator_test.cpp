@@ -412,6 +412,32 @@ TEST(KheperaCollisions, RandomPlacementRespectsClearance) {
 
 // ---------------------------------------------------------------- controllers and fitness
 
+TEST(KheperaController, BothNeuronsFollowTheScalarFormulaExactly) {
+  // act() computes the two neurons side by side; each must be bit for bit
+  // the scalar formula, summed as controller.cpp documents (pairs of sensor
+  // terms, then pairs of pairs, then bias plus self and lateral feedback).
+  std::array<double, 22> w{};
+  for (std::size_t k = 0; k < w.size(); ++k) w[k] = std::sin(1.7 * static_cast<double>(k) + 0.3) * 3.0;
+  nk::NeuralController net;
+  net.set_weights(w.data());
+  const auto activation = [](const double* v, const nk::SensorReadings& s, double self, double lateral) {
+    const double s01 = v[0] * s[0] + v[1] * s[1], s23 = v[2] * s[2] + v[3] * s[3];
+    const double s45 = v[4] * s[4] + v[5] * s[5], s67 = v[6] * s[6] + v[7] * s[7];
+    return ((s01 + s23) + (s45 + s67)) + (v[8] + (v[9] * self + v[10] * lateral));
+  };
+  double yl = 0.5, yr = 0.5;
+  for (int t = 0; t < 50; ++t) {
+    nk::SensorReadings s{};
+    for (std::size_t j = 0; j < s.size(); ++j) s[j] = 0.5 + 0.5 * std::sin(0.9 * t + 1.3 * static_cast<double>(j));
+    const double al = activation(w.data(), s, yl, yr), ar = activation(w.data() + 11, s, yr, yl);
+    yl = al >= 37.0 ? 1.0 : 1.0 / (1.0 + std::exp(-al));
+    yr = ar >= 37.0 ? 1.0 : 1.0 / (1.0 + std::exp(-ar));
+    const nk::WheelCommand c = net.act(s);
+    ASSERT_EQ(c.left, 2.0 * yl - 1.0) << "step " << t;
+    ASSERT_EQ(c.right, 2.0 * yr - 1.0) << "step " << t;
+  }
+}
+
 TEST(KheperaController, WeightOrderDrivesTheDocumentedWheels) {
   nk::NeuralController net;
   std::array<double, 22> w{};
