@@ -9,9 +9,12 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <charconv>
 #include <cstdlib>
 #include <climits>
 #include <cmath>
@@ -20,6 +23,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <variant>
 
 namespace fs = std::filesystem;
@@ -36,11 +40,28 @@ double number_of(const json& j, const char* key) {
   return j.at(key).get<double>();
 }
 
+/// The whole file (empty if it cannot be opened), read in place: a trace
+/// store holds hundreds of megabytes, read by every report.
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string out;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return out;
+  struct stat st {};
+  std::size_t size = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) : 0;
+  // The size is a hint: a file still being written may grow, and a special
+  // file reports none.
+  out.resize(size + 1);
+  std::size_t got = 0;
+  for (;;) {
+    if (got == out.size()) out.resize(out.size() * 2);
+    const ssize_t n = ::read(fd, out.data() + got, out.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  out.resize(got);
+  return out;
 }
 
 [[noreturn]] void write_error(const fs::path& path, int err) {
@@ -548,24 +569,38 @@ std::string ResultsStore::describe_bad(const fs::path& file, const StoreContents
 namespace {
 
 /// Clears the trace of each record whose trace file is missing or damaged; the
-/// number of them and a line naming the first.
+/// number of them and a line naming the first. The files are checked on all
+/// cores (up to 8); what is found does not depend on how many.
 std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
+  std::vector<std::optional<std::string>> problems(runs.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < runs.size();) {
+      if (runs[k].trace.empty()) continue;
+      const fs::path file = ResultsStore::trace_path(dir, runs[k]);
+      std::error_code ec;
+      if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec))
+        problems[k] = "missing";
+      else
+        problems[k] = ResultsStore::check_trace(read_file(file));
+    }
+  };
+  {
+    const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads && t < runs.size(); ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
   std::size_t damaged = 0;
   std::string first;
-  for (auto& r : runs) {
-    if (r.trace.empty()) continue;
-    const fs::path file = ResultsStore::trace_path(dir, r);
-    std::error_code ec;
-    std::optional<std::string> problem;
-    if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec)) {
-      problem = "missing";
-    } else {
-      problem = ResultsStore::check_trace(read_file(file));
-    }
-    if (!problem) continue;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (!problems[k]) continue;
+    const RunRecord& r = runs[k];
     if (++damaged == 1)
-      first = fmt::format("{}: {} (the trace of cell {} run {})", file.string(), *problem, r.cell, r.run);
-    r.trace.clear();
+      first = fmt::format("{}: {} (the trace of cell {} run {})", ResultsStore::trace_path(dir, r).string(),
+                          *problems[k], r.cell, r.run);
+    runs[k].trace.clear();
   }
   return {damaged, first};
 }
@@ -644,14 +679,16 @@ std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
       const std::string_view f = fields[i];
       const bool whole = static_cast<int>(i) == iteration || static_cast<int>(i) == evaluations;
       if (f.empty() && !whole) continue;
-      const std::string text(f);
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      const bool number_ok = !text.empty() && end == text.c_str() + text.size() &&
+      // The reports read numbers with std::from_chars: a field they would
+      // not read is damage.
+      double v = 0;
+      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
+      const bool number_ok = !f.empty() && ec == std::errc() && end == f.data() + f.size() &&
                              (!whole || (std::isfinite(v) && v >= 0 && v == std::floor(v)));
       if (!number_ok) {
         return fmt::format("line {}: field {} must be {}, got {}", number, i + 1,
-                           whole ? "a whole number >= 0" : "a number or empty", show_value(json(text.substr(0, 40))));
+                           whole ? "a whole number >= 0" : "a number or empty",
+                           show_value(json(std::string(f.substr(0, 40)))));
       }
     }
   }

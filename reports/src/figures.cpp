@@ -164,8 +164,14 @@ void population(const std::vector<Traces>& per_cell, const Pair& pair, const fs:
     const CellInfo* c = pair.cells[k];
     std::map<std::int64_t, std::vector<double>> by_iteration;
     for (const auto& t : per_cell[k]) {
+      // A trace's iterations increase: the entry after the last one used is
+      // where the next one usually is.
+      auto at = by_iteration.begin();
       for (const auto& p : t) {
-        if (std::isfinite(p.population_mean)) by_iteration[p.iteration].push_back(p.population_mean);
+        if (!std::isfinite(p.population_mean)) continue;
+        at = by_iteration.try_emplace(at, p.iteration);
+        at->second.push_back(p.population_mean);
+        ++at;
       }
     }
     if (by_iteration.empty()) continue;

@@ -3,6 +3,7 @@
 #include <noisebench/results.hpp>
 #include <noisebench/rng.hpp>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -443,6 +444,22 @@ TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
   test::write_file(t1, header + "0,10,5,,,\nx,20,3,,,\n");
   EXPECT_NE(trace_error().find(": line 3: field 1 must be a whole number >= 0, got \"x\""), std::string::npos)
       << trace_error();
+  // What the reports could not read as a number (they use std::from_chars)
+  // is damage, not a value read as missing.
+  for (const char* field : {" 3", "+3", "0x1p2", "3 ", "1e400"}) {
+    test::write_file(t1, header + "0,10,5,,,\n1,20," + field + ",,,\n");
+    EXPECT_NE(trace_error().find(std::string(": line 3: field 3 must be a number or empty, got \"") + field + "\""),
+              std::string::npos)
+        << field << ": " << trace_error();
+  }
+  // A trace larger than any read buffer is read and checked to its end.
+  std::string big = header;
+  for (int i = 0; i < 200000; ++i) big += fmt::format("{},{},{},,,\n", i, 10 * (i + 1), 1.0 / (i + 1));
+  test::write_file(t1, big + "200000,2000010,x,,,\n");
+  EXPECT_NE(trace_error().find(": line 200002: field 3 must be a number or empty, got \"x\""), std::string::npos)
+      << trace_error();
+  test::write_file(t1, big);
+  EXPECT_EQ(trace_error(), "");
   std::filesystem::remove_all(dir / "traces");
   EXPECT_NE(trace_error().find("c0000_r0000.csv: missing (the trace of cell 0 run 0) (and 1 more damaged traces)"),
             std::string::npos)
