@@ -391,9 +391,9 @@ TEST(Scale, PluginFaultsFailOnlyTheirRuns) {
   ASSERT_EQ(soft_runs.size(), 6u);
   ASSERT_EQ(hard_runs.size(), 10u);
   for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(soft_runs[i], hard_runs[i]) << "isolation changes no value";
-#if defined(__SANITIZE_ADDRESS__)
-  // AddressSanitizer catches the fault, reports it and aborts
-  // (scripts/sanitize sets abort_on_error): the child dies of SIGABRT.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizer catches the fault, reports it and aborts (scripts/sanitize
+  // sets abort_on_error): the child dies of SIGABRT.
   const std::string segfault = "crashed: signal 6 (SIGABRT)";
 #else
   const std::string segfault = "crashed: signal 11 (SIGSEGV)";
