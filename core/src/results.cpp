@@ -19,8 +19,10 @@
 #include <climits>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -574,15 +576,23 @@ namespace {
 std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
   std::vector<std::optional<std::string>> problems(runs.size());
   std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors;  // out of memory in a reader, thrown after the join
+  std::mutex errors_mutex;
   auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < runs.size();) {
-      if (runs[k].trace.empty()) continue;
-      const fs::path file = ResultsStore::trace_path(dir, runs[k]);
-      std::error_code ec;
-      if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec))
-        problems[k] = "missing";
-      else
-        problems[k] = ResultsStore::check_trace(read_file(file));
+    try {
+      for (std::size_t k; (k = next.fetch_add(1)) < runs.size();) {
+        if (runs[k].trace.empty()) continue;
+        const fs::path file = ResultsStore::trace_path(dir, runs[k]);
+        std::error_code ec;
+        if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec))
+          problems[k] = "missing";
+        else
+          problems[k] = ResultsStore::check_trace(read_file(file));
+      }
+    } catch (...) {
+      next = runs.size();
+      const std::lock_guard<std::mutex> lock(errors_mutex);
+      errors.push_back(std::current_exception());
     }
   };
   {
@@ -592,6 +602,7 @@ std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std
     work();
     for (auto& t : pool) t.join();
   }
+  if (!errors.empty()) std::rethrow_exception(errors.front());
   std::size_t damaged = 0;
   std::string first;
   for (std::size_t k = 0; k < runs.size(); ++k) {
