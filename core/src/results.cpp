@@ -23,8 +23,6 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
-#include <fstream>
-#include <sstream>
 #include <thread>
 #include <variant>
 
@@ -42,27 +40,35 @@ double number_of(const json& j, const char* key) {
   return j.at(key).get<double>();
 }
 
-/// The whole file (empty if it cannot be opened), read in place: a trace
-/// store holds hundreds of megabytes, read by every report.
-std::string read_file(const fs::path& path) {
-  std::string out;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return out;
+/// Everything left to read from `fd`, appended to `out` in place (a trace
+/// store holds hundreds of megabytes, read by every report): 0, or the errno
+/// of a read that failed. The file's size is only a hint: a file still being
+/// written may grow, and a special file reports none.
+int read_all(int fd, std::string& out) {
   struct stat st {};
-  std::size_t size = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) : 0;
-  // The size is a hint: a file still being written may grow, and a special
-  // file reports none.
-  out.resize(size + 1);
-  std::size_t got = 0;
+  const std::size_t hint = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) : 0;
+  std::size_t got = out.size();
+  out.resize(got + hint + 1);
+  int err = 0;
   for (;;) {
     if (got == out.size()) out.resize(out.size() * 2);
     const ssize_t n = ::read(fd, out.data() + got, out.size() - got);
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0) err = errno;
     if (n <= 0) break;
     got += static_cast<std::size_t>(n);
   }
-  ::close(fd);
   out.resize(got);
+  return err;
+}
+
+/// The whole file; empty if it cannot be opened, what could be read if a read fails.
+std::string read_file(const fs::path& path) {
+  std::string out;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return out;
+  read_all(fd, out);
+  ::close(fd);
   return out;
 }
 
@@ -339,19 +345,9 @@ std::string read_runs_file(const fs::path& dir) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(errno)));
   std::string text;
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(err)));
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-  }
+  const int err = read_all(fd, text);
   ::close(fd);
+  if (err != 0) throw ConfigError(fmt::format("{}: cannot read: {}", file.string(), std::strerror(err)));
   return text;
 }
 
