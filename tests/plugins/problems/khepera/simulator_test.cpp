@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -555,6 +557,83 @@ TEST(KheperaEpisodes, SameSeedSameFitnessAndCounted) {
     EXPECT_EQ(fa[1].fitness, fb[1].fitness);
   }
   EXPECT_EQ(a.episodes(), 5u);
+}
+
+// The learner driving one robot with nothing watching takes a fast path
+// (no virtual call; with nothing in sight the network skips its sensor
+// terms). Here the same episodes also run through the general step: with an
+// observer, and with the network behind a plain Controller that forwards
+// act(). Every fitness term and the final pose must agree to the last bit,
+// for both sensor models and motor models, and for weights that are zero,
+// infinite or NaN in the sensor terms and elsewhere.
+TEST(KheperaEpisodes, FastPathMatchesTheGeneralStep) {
+  class Forward final : public nk::Controller {
+   public:
+    explicit Forward(nk::NeuralController& net) : net_(net) {}
+    void reset() noexcept override { net_.reset(); }
+    nk::WheelCommand act(const nk::SensorReadings& r) noexcept override { return net_.act(r); }
+
+   private:
+    nk::NeuralController& net_;
+  };
+  class Watch final : public nk::StepObserver {
+   public:
+    void on_start(const nk::Simulator&) override {}
+    void on_step(const nk::Simulator&, int) override { ++steps; }
+    int steps = 0;
+  };
+  const auto same = [](const nk::FitnessTerms& a, const nk::FitnessTerms& b) {
+    return std::memcmp(&a.fitness, &b.fitness, sizeof(double)) == 0 &&
+           std::memcmp(&a.speed, &b.speed, sizeof(double)) == 0 && std::memcmp(&a.turn, &b.turn, sizeof(double)) == 0 &&
+           std::memcmp(&a.proximity, &b.proximity, sizeof(double)) == 0;
+  };
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto sensors : {nk::SensorModel::linear, nk::SensorModel::enki}) {
+    for (const auto motors : {nk::MotorModel::acceleration, nk::MotorModel::instant}) {
+      nk::SimConfig c;
+      c.sensor_model = sensors;
+      c.motor_model = motors;
+      nk::Simulator fast(c, 1), watched(c, 1), forwarded(c, 1);
+      noisebench::Rng weights(31), ra(5), rb(5), rc(5);
+      nk::NeuralController net;
+      Forward forward(net);
+      Watch watch;
+      nk::Controller* direct[] = {&net};
+      nk::Controller* indirect[] = {&forward};
+      std::array<nk::FitnessTerms, 1> fa, fb, fc;
+      for (int episode = 0; episode < 120; ++episode) {
+        std::array<double, nk::NeuralController::kWeightCount> w;
+        for (double& x : w) x = weights.uniform(-20.0, 20.0);
+        // Special weights: zero bias and feedback (the neurons' inputs are
+        // then +-0 in the open), infinite or NaN ones.
+        if (episode % 8 == 1) w[8] = w[9] = w[10] = w[19] = w[20] = w[21] = 0.0;
+        if (episode % 8 == 2) w[19] = -0.0;
+        if (episode % 8 == 3) w[8] = inf;
+        if (episode % 8 == 4) w[20] = nan;
+        if (episode % 8 == 5) w[3] = -inf;
+        if (episode % 8 == 6) w[14] = nan;
+        SCOPED_TRACE(testing::Message() << "episode " << episode);
+        net.set_weights(w.data());
+        fast.run_episode(direct, 240, ra, fa);
+        const nk::Pose pa = fast.pose(0);
+        watched.run_episode(direct, 240, rb, fb, &watch);
+        const nk::Pose pb = watched.pose(0);
+        forwarded.run_episode(indirect, 240, rc, fc);
+        const nk::Pose pc = forwarded.pose(0);
+        EXPECT_TRUE(same(fa[0], fb[0]));
+        EXPECT_TRUE(same(fa[0], fc[0]));
+        EXPECT_EQ(pa.position, pb.position);
+        EXPECT_EQ(pa.position, pc.position);
+        EXPECT_EQ(pa.heading, pb.heading);
+        EXPECT_EQ(pa.heading, pc.heading);
+      }
+      // The streams are in step too: the next draws agree.
+      const std::uint64_t next = ra.next_u64();
+      EXPECT_EQ(next, rb.next_u64());
+      EXPECT_EQ(next, rc.next_u64());
+      EXPECT_EQ(watch.steps, 120 * 240);
+    }
+  }
 }
 
 TEST(KheperaConfig, RejectsBadNumbers) {

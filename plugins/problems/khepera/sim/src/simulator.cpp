@@ -1,5 +1,7 @@
 #include <noisebench/khepera/simulator.hpp>
 
+#include "neural.hpp"
+
 #include <boost/random/normal_distribution.hpp>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -533,6 +536,16 @@ void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcep
 }
 
 void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
+  // The learner without the virtual call, so that its arithmetic joins the step's.
+  if (typeid(controller) == typeid(NeuralController)) {
+    step_alone_as(static_cast<NeuralController&>(controller), rng);
+  } else {
+    step_alone_as(controller, rng);
+  }
+}
+
+template <class C>
+[[gnu::always_inline]] inline void Simulator::step_alone_as(C& controller, Rng& rng) noexcept {
   // step() for one robot (scenario 1, the most frequent), the same
   // operations in the same order without the loops over other robots.
   Body& b = bodies_[0];
@@ -543,6 +556,7 @@ void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
   } else {
     wall_distances(b);
   }
+  bool blind = false;  // every reading 0
   if (b.nearest_wall < reach_) {
     if (rays_per_sensor_ == 1) {
       // sense() without other robots: the walls within reach, then the rays.
@@ -557,10 +571,20 @@ void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
     // Nothing in sight (sense() would find no wall within reach): zeros,
     // which the linear model's multiplicative noise leaves at zero without a draw.
     b.readings.fill(0.0);
-    if (config_.sensor_model != SensorModel::linear) add_noise(b.readings, rng);
+    blind = config_.sensor_model == SensorModel::linear;
+    if (!blind) add_noise(b.readings, rng);
   }
-  const WheelCommand c = controller.act(b.readings);
-  b.command = {clamp_unit(c.left), clamp_unit(c.right)};
+  if constexpr (std::is_same_v<C, NeuralController>) {
+    // 2 y - 1 with y in [0, 1] is already in [-1, 1], where clamp_unit
+    // changes nothing: only NaN (from NaN weights) needs it.
+    const WheelCommand c = blind ? controller.activate_blind(b.readings) : controller.activate(b.readings);
+    b.command = c;
+    if (std::isnan(c.left) || std::isnan(c.right)) [[unlikely]]
+      b.command = {clamp_unit(c.left), clamp_unit(c.right)};
+  } else {
+    const WheelCommand c = controller.act(b.readings);
+    b.command = {clamp_unit(c.left), clamp_unit(c.right)};
+  }
   const bool instant = config_.motor_model == MotorModel::instant;
   if (instant) accumulate(b, b.command.left, b.command.right);
   ++steps_;
@@ -817,6 +841,14 @@ FitnessTerms Simulator::fitness(std::size_t i) const noexcept {
   return f;
 }
 
+// Everything a step calls is inlined here (flatten): a lone robot's step is
+// one long chain of dependent operations, and a call between two of its
+// parts adds its own latency and passes values through memory. The other
+// paths keep the calls (inlined there too, the multi-robot step grew slower).
+[[gnu::flatten]] void Simulator::run_alone(NeuralController& net, int steps, Rng& rng) noexcept {
+  for (int t = 0; t < steps; ++t) step_alone_as(net, rng);
+}
+
 void Simulator::run_episode(std::span<Controller* const> controllers, int steps, Rng& rng, std::span<FitnessTerms> out,
                             StepObserver* observer) {
   if (controllers.size() < bodies_.size() || out.size() < bodies_.size()) {
@@ -826,9 +858,16 @@ void Simulator::run_episode(std::span<Controller* const> controllers, int steps,
   place_randomly(rng);
   reset_fitness();
   if (observer != nullptr) observer->on_start(*this);
-  for (int t = 0; t < steps; ++t) {
-    step(controllers, rng);
-    if (observer != nullptr) observer->on_step(*this, t);
+  if (observer == nullptr && bodies_.size() == 1 && typeid(*controllers[0]) == typeid(NeuralController)) {
+    // The most frequent episode (scenario 1, the learner, nothing watching):
+    // step() without its dispatch, so that one step's state flows into the
+    // next in one function.
+    run_alone(static_cast<NeuralController&>(*controllers[0]), steps, rng);
+  } else {
+    for (int t = 0; t < steps; ++t) {
+      step(controllers, rng);
+      if (observer != nullptr) observer->on_step(*this, t);
+    }
   }
   for (std::size_t i = 0; i < bodies_.size(); ++i) out[i] = fitness(i);
   ++episodes_;

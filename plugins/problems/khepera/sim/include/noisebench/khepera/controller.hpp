@@ -97,12 +97,21 @@ class NeuralController final : public Controller {
   WheelCommand act(const SensorReadings& readings) noexcept override;
 
  private:
+  friend class Simulator;
+  // act() as a plain call, for the simulator's step loop (sim/src/neural.hpp);
+  // activate_blind() when every reading is 0.
+  template <bool kBlind>
+  inline WheelCommand activate_as(const SensorReadings& readings) noexcept;
+  inline WheelCommand activate(const SensorReadings& readings) noexcept;
+  inline WheelCommand activate_blind(const SensorReadings& zeros) noexcept;
+
   std::array<double, kWeightCount> weights_{};
   // The same weights as (left, right) pairs, weight by weight: act() computes
   // both neurons' sums at once, one pair per operation.
   alignas(16) std::array<double, kWeightCount> pairs_{};
   double initial_output_;
   double y_left_ = 0.5, y_right_ = 0.5;
+  bool sensors_finite_ = true;  // all 16 sensor weights finite (activate_blind)
 };
 
 /// A Braitenberg vehicle (docs/khepera.md, scenario 2):

@@ -279,8 +279,13 @@ class Simulator {
   // One control step with each body's command; distances_known: wall_distance
   // is up to date for the current poses. The phases below, in this order.
   void move(Rng& rng, bool distances_known) noexcept;
-  // step() for a lone robot.
+  // step() for a lone robot; step_alone_as with C = NeuralController calls
+  // the network without the virtual call (sim/src/neural.hpp).
   void step_alone(Controller& controller, Rng& rng) noexcept;
+  template <class C>
+  void step_alone_as(C& controller, Rng& rng) noexcept;
+  // `steps` steps of step_alone_as, in one function.
+  void run_alone(NeuralController& net, int steps, Rng& rng) noexcept;
   // The motor model and slip: the body's speeds, advance and turn for this
   // step, and the walls it may touch.
   void drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept;
