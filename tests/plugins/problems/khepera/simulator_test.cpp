@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -559,22 +560,25 @@ TEST(KheperaEpisodes, SameSeedSameFitnessAndCounted) {
   EXPECT_EQ(a.episodes(), 5u);
 }
 
-// The learner driving one robot with nothing watching takes a fast path
-// (no virtual call; with nothing in sight the network skips its sensor
-// terms). Here the same episodes also run through the general step: with an
-// observer, and with the network behind a plain Controller that forwards
-// act(). Every fitness term and the final pose must agree to the last bit,
-// for both sensor models and motor models, and for weights that are zero,
-// infinite or NaN in the sensor terms and elsewhere.
+// Episodes with nothing watching take a fast path: the learner (and the
+// Braitenberg vehicle) are called without the virtual call, and on a step
+// with nothing in sight the network leaves out its sensor terms and the
+// vehicle returns its open-field command. Here the same episodes also run
+// through the general step: with an observer, and with every controller
+// behind a plain Controller that forwards act(). Every fitness term and every
+// final pose must agree to the last bit, alone and with other robots (a
+// Braitenberg vehicle, another learner, a constant driver), for both sensor
+// and motor models, and for weights that are zero, infinite or NaN in the
+// sensor terms and elsewhere.
 TEST(KheperaEpisodes, FastPathMatchesTheGeneralStep) {
   class Forward final : public nk::Controller {
    public:
-    explicit Forward(nk::NeuralController& net) : net_(net) {}
-    void reset() noexcept override { net_.reset(); }
-    nk::WheelCommand act(const nk::SensorReadings& r) noexcept override { return net_.act(r); }
+    explicit Forward(nk::Controller& inner) : inner_(inner) {}
+    void reset() noexcept override { inner_.reset(); }
+    nk::WheelCommand act(const nk::SensorReadings& r) noexcept override { return inner_.act(r); }
 
    private:
-    nk::NeuralController& net_;
+    nk::Controller& inner_;
   };
   class Watch final : public nk::StepObserver {
    public:
@@ -588,50 +592,64 @@ TEST(KheperaEpisodes, FastPathMatchesTheGeneralStep) {
            std::memcmp(&a.proximity, &b.proximity, sizeof(double)) == 0;
   };
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
-  for (const auto sensors : {nk::SensorModel::linear, nk::SensorModel::enki}) {
-    for (const auto motors : {nk::MotorModel::acceleration, nk::MotorModel::instant}) {
-      nk::SimConfig c;
-      c.sensor_model = sensors;
-      c.motor_model = motors;
-      nk::Simulator fast(c, 1), watched(c, 1), forwarded(c, 1);
-      noisebench::Rng weights(31), ra(5), rb(5), rc(5);
-      nk::NeuralController net;
-      Forward forward(net);
-      Watch watch;
-      nk::Controller* direct[] = {&net};
-      nk::Controller* indirect[] = {&forward};
-      std::array<nk::FitnessTerms, 1> fa, fb, fc;
-      for (int episode = 0; episode < 120; ++episode) {
-        std::array<double, nk::NeuralController::kWeightCount> w;
-        for (double& x : w) x = weights.uniform(-20.0, 20.0);
-        // Special weights: zero bias and feedback (the neurons' inputs are
-        // then +-0 in the open), infinite or NaN ones.
-        if (episode % 8 == 1) w[8] = w[9] = w[10] = w[19] = w[20] = w[21] = 0.0;
-        if (episode % 8 == 2) w[19] = -0.0;
-        if (episode % 8 == 3) w[8] = inf;
-        if (episode % 8 == 4) w[20] = nan;
-        if (episode % 8 == 5) w[3] = -inf;
-        if (episode % 8 == 6) w[14] = nan;
-        SCOPED_TRACE(testing::Message() << "episode " << episode);
-        net.set_weights(w.data());
-        fast.run_episode(direct, 240, ra, fa);
-        const nk::Pose pa = fast.pose(0);
-        watched.run_episode(direct, 240, rb, fb, &watch);
-        const nk::Pose pb = watched.pose(0);
-        forwarded.run_episode(indirect, 240, rc, fc);
-        const nk::Pose pc = forwarded.pose(0);
-        EXPECT_TRUE(same(fa[0], fb[0]));
-        EXPECT_TRUE(same(fa[0], fc[0]));
-        EXPECT_EQ(pa.position, pb.position);
-        EXPECT_EQ(pa.position, pc.position);
-        EXPECT_EQ(pa.heading, pb.heading);
-        EXPECT_EQ(pa.heading, pc.heading);
+  constexpr int kEpisodes = 60;
+  for (const std::size_t robots : {1U, 2U, 3U}) {
+    for (const auto sensors : {nk::SensorModel::linear, nk::SensorModel::enki}) {
+      for (const auto motors : {nk::MotorModel::acceleration, nk::MotorModel::instant}) {
+        nk::SimConfig c;
+        c.sensor_model = sensors;
+        c.motor_model = motors;
+        nk::Simulator fast(c, robots), watched(c, robots), forwarded(c, robots);
+        noisebench::Rng weights(31), ra(5), rb(5), rc(5);
+        std::vector<nk::NeuralController> nets(robots);
+        nk::BraitenbergController vehicle;
+        // One that turns in the open (the default drives straight at full speed).
+        nk::BraitenbergController skewed({0.3, -0.2, 0.1, 0.05, 0.1, -0.1, 0.2, 0.15},
+                                         {-0.1, 0.2, -0.3, 0.1, 0.05, 0.1, -0.2, 0.05});
+        nk::ConstantController constant(0.7, -0.3);
+        Watch watch;
+        std::vector<nk::FitnessTerms> fa(robots), fb(robots), fc(robots);
+        for (int episode = 0; episode < kEpisodes; ++episode) {
+          std::vector<nk::Controller*> direct, indirect;
+          std::vector<std::unique_ptr<Forward>> forwards;
+          for (std::size_t i = 0; i < robots; ++i) {
+            std::array<double, nk::NeuralController::kWeightCount> w;
+            for (double& x : w) x = weights.uniform(-20.0, 20.0);
+            // Special weights: zero bias and feedback (the neurons' inputs
+            // are then +-0 in the open), infinite or NaN ones.
+            if (episode % 8 == 1) w[8] = w[9] = w[10] = w[19] = w[20] = w[21] = 0.0;
+            if (episode % 8 == 2) w[19] = -0.0;
+            if (episode % 8 == 3) w[8] = inf;
+            if (episode % 8 == 4) w[20] = nan;
+            if (episode % 8 == 5) w[3] = -inf;
+            if (episode % 8 == 6) w[14] = nan;
+            nets[i].set_weights(w.data());
+            nk::Controller* driver = &nets[i];
+            if (i == 1 && episode % 3 == 0) driver = episode % 2 == 0 ? &vehicle : &skewed;
+            if (i == 1 && episode % 3 == 1) driver = &constant;
+            direct.push_back(driver);
+            forwards.push_back(std::make_unique<Forward>(*driver));
+            indirect.push_back(forwards.back().get());
+          }
+          SCOPED_TRACE(testing::Message() << robots << " robots, episode " << episode);
+          fast.run_episode(direct, 240, ra, fa);
+          watched.run_episode(direct, 240, rb, fb, &watch);
+          forwarded.run_episode(indirect, 240, rc, fc);
+          for (std::size_t i = 0; i < robots; ++i) {
+            EXPECT_TRUE(same(fa[i], fb[i])) << "robot " << i;
+            EXPECT_TRUE(same(fa[i], fc[i])) << "robot " << i;
+            EXPECT_EQ(fast.pose(i).position, watched.pose(i).position);
+            EXPECT_EQ(fast.pose(i).position, forwarded.pose(i).position);
+            EXPECT_EQ(fast.pose(i).heading, watched.pose(i).heading);
+            EXPECT_EQ(fast.pose(i).heading, forwarded.pose(i).heading);
+          }
+        }
+        // The streams are in step too: the next draws agree.
+        const std::uint64_t next = ra.next_u64();
+        EXPECT_EQ(next, rb.next_u64());
+        EXPECT_EQ(next, rc.next_u64());
+        EXPECT_EQ(watch.steps, kEpisodes * 240);
       }
-      // The streams are in step too: the next draws agree.
-      const std::uint64_t next = ra.next_u64();
-      EXPECT_EQ(next, rb.next_u64());
-      EXPECT_EQ(next, rc.next_u64());
-      EXPECT_EQ(watch.steps, 120 * 240);
     }
   }
 }

@@ -1,6 +1,6 @@
 #include <noisebench/khepera/controller.hpp>
 
-#include "neural.hpp"
+#include "act.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,18 +19,14 @@ void NeuralController::set_weights(const double* weights) noexcept {
   }
 }
 
-// The network itself is in neural.hpp, where the simulator's step loop can
-// inline it.
+// The network and the vehicle themselves are in act.hpp, where the
+// simulator's step loops can inline them.
 WheelCommand NeuralController::act(const SensorReadings& s) noexcept { return activate(s); }
 
-WheelCommand BraitenbergController::act(const SensorReadings& s) noexcept {
-  double left = 0.0, right = 0.0;
-  for (std::size_t j = 0; j < kSensorCount; ++j) {
-    const double x = 1.0 - 2.0 * s[j];
-    left += left_[j] * x;
-    right += right_[j] * x;
-  }
-  return {std::clamp(left, -1.0, 1.0), std::clamp(right, -1.0, 1.0)};
-}
+BraitenbergController::BraitenbergController(const std::array<double, kSensorCount>& left,
+                                             const std::array<double, kSensorCount>& right) noexcept
+    : left_(left), right_(right), open_(respond(SensorReadings{})) {}
+
+WheelCommand BraitenbergController::act(const SensorReadings& s) noexcept { return respond(s); }
 
 }  // namespace noisebench::khepera

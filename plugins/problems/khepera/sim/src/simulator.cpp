@@ -1,6 +1,6 @@
 #include <noisebench/khepera/simulator.hpp>
 
-#include "neural.hpp"
+#include "act.hpp"
 
 #include <boost/random/normal_distribution.hpp>
 
@@ -253,6 +253,7 @@ void Simulator::set_robot_count(std::size_t robots) {
   Body centre;
   centre.position = {0.5 * config_.arena_size, 0.5 * config_.arena_size};
   bodies_.assign(robots, centre);
+  kinds_.assign(robots, Kind::other);
   steps_ = 0;
 }
 
@@ -348,7 +349,7 @@ void Simulator::read_sensors(std::size_t i, SensorReadings& out) const noexcept 
   sense(i, b, out);
 }
 
-void Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept {
+bool Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept {
   const double r = config_.robot_radius;
   const auto walls = arena_.walls();
 
@@ -365,12 +366,12 @@ void Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const n
   }
   if (wall_count == 0 && !robot_near) {
     out.fill(0.0);
-    return;
+    return true;
   }
 
   if (rays_per_sensor_ == 1) {
     read_linear(b, seen_walls.data(), wall_count, robot_near ? i : bodies_.size(), out);
-    return;
+    return false;
   }
 
   const auto per = static_cast<std::size_t>(rays_per_sensor_);
@@ -415,6 +416,7 @@ void Simulator::sense(std::size_t i, const Body& b, SensorReadings& out) const n
   }
 
   for (std::size_t s = 0; s < kSensorCount; ++s) out[s] = response(dist[s]);
+  return false;
 }
 
 void Simulator::read_linear(const Body& b, const std::uint8_t* seen_walls, std::size_t wall_count, std::size_t self,
@@ -510,19 +512,42 @@ void Simulator::accumulate(Body& b, double left, double right) const noexcept {
 void Simulator::step(std::span<Controller* const> controllers, Rng& rng) noexcept {
   if (bodies_.size() == 1) {
     step_alone(*controllers[0], rng);
-    return;
+  } else {
+    step_together<false>(controllers, rng);
   }
+}
+
+template <bool kKnown>
+[[gnu::always_inline]] inline void Simulator::step_together(std::span<Controller* const> controllers,
+                                                            Rng& rng) noexcept {
   // Everyone senses the same instant before anyone moves.
+  const bool linear = config_.sensor_model == SensorModel::linear;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
     wall_distances(b);
-    sense(i, b, b.readings);
+    // The linear model's noise leaves zeros at zero: readings of nothing in
+    // reach stay all 0.
+    b.blind = sense(i, b, b.readings) && linear;
     add_noise(b.readings, rng);
   }
   const bool instant = config_.motor_model == MotorModel::instant;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     Body& b = bodies_[i];
-    const WheelCommand c = controllers[i]->act(b.readings);
+    WheelCommand c;
+    if constexpr (kKnown) {
+      // As in step_alone_as: the same values as act() and clamp_unit.
+      if (kinds_[i] == Kind::neural) {
+        auto& net = static_cast<NeuralController&>(*controllers[i]);
+        c = b.blind ? net.activate_blind(b.readings) : net.activate(b.readings);
+      } else if (kinds_[i] == Kind::braitenberg) {
+        const auto& vehicle = static_cast<const BraitenbergController&>(*controllers[i]);
+        c = b.blind ? vehicle.respond_blind() : vehicle.respond(b.readings);
+      } else {
+        c = controllers[i]->act(b.readings);
+      }
+    } else {
+      c = controllers[i]->act(b.readings);
+    }
     b.command = {clamp_unit(c.left), clamp_unit(c.right)};
     // The instant model scores the commands, as earlier releases did.
     if (instant) accumulate(b, b.command.left, b.command.right);
@@ -849,6 +874,11 @@ FitnessTerms Simulator::fitness(std::size_t i) const noexcept {
   for (int t = 0; t < steps; ++t) step_alone_as(net, rng);
 }
 
+// As run_alone, for several robots.
+void Simulator::run_together(std::span<Controller* const> controllers, int steps, Rng& rng) noexcept {
+  for (int t = 0; t < steps; ++t) step_together<true>(controllers, rng);
+}
+
 void Simulator::run_episode(std::span<Controller* const> controllers, int steps, Rng& rng, std::span<FitnessTerms> out,
                             StepObserver* observer) {
   if (controllers.size() < bodies_.size() || out.size() < bodies_.size()) {
@@ -863,6 +893,16 @@ void Simulator::run_episode(std::span<Controller* const> controllers, int steps,
     // step() without its dispatch, so that one step's state flows into the
     // next in one function.
     run_alone(static_cast<NeuralController&>(*controllers[0]), steps, rng);
+  } else if (observer == nullptr && bodies_.size() > 1) {
+    // Several robots, nothing watching (scenarios 2 and 3): the same, with
+    // each controller's kind looked up once per episode.
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const std::type_info& type = typeid(*controllers[i]);
+      kinds_[i] = type == typeid(NeuralController)        ? Kind::neural
+                  : type == typeid(BraitenbergController) ? Kind::braitenberg
+                                                          : Kind::other;
+    }
+    run_together(controllers, steps, rng);
   } else {
     for (int t = 0; t < steps; ++t) {
       step(controllers, rng);

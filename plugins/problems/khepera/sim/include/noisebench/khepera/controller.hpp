@@ -98,7 +98,7 @@ class NeuralController final : public Controller {
 
  private:
   friend class Simulator;
-  // act() as a plain call, for the simulator's step loop (sim/src/neural.hpp);
+  // act() as a plain call, for the simulator's step loops (sim/src/act.hpp);
   // activate_blind() when every reading is 0.
   template <bool kBlind>
   inline WheelCommand activate_as(const SensorReadings& readings) noexcept;
@@ -126,16 +126,21 @@ class BraitenbergController final : public Controller {
   static constexpr std::array<double, kSensorCount> kDefaultLeft{-2, -3, -7, 7, 5, 4, -0.5, -0.5};
   static constexpr std::array<double, kSensorCount> kDefaultRight{4, 5, 7, -6, -4, -2, -0.5, -0.5};
 
-  BraitenbergController() noexcept = default;
+  BraitenbergController() noexcept : BraitenbergController(kDefaultLeft, kDefaultRight) {}
   BraitenbergController(const std::array<double, kSensorCount>& left,
-                        const std::array<double, kSensorCount>& right) noexcept
-      : left_(left), right_(right) {}
+                        const std::array<double, kSensorCount>& right) noexcept;
 
   WheelCommand act(const SensorReadings& readings) noexcept override;
 
  private:
-  std::array<double, kSensorCount> left_ = kDefaultLeft;
-  std::array<double, kSensorCount> right_ = kDefaultRight;
+  friend class Simulator;
+  // act() as a plain call (sim/src/act.hpp); respond_blind() when every reading is 0.
+  inline WheelCommand respond(const SensorReadings& readings) const noexcept;
+  WheelCommand respond_blind() const noexcept { return open_; }
+
+  std::array<double, kSensorCount> left_;
+  std::array<double, kSensorCount> right_;
+  WheelCommand open_;  // the command with nothing in sight, respond() of all zeros
 };
 
 /// The same command every step, whatever the readings.

@@ -256,7 +256,8 @@ class Simulator {
     // Walls this robot may touch during the current control step.
     std::array<std::uint8_t, Arena::kMaxWalls> near_walls{};
     std::uint8_t near_count = 0;
-    bool free = false;  // out of every other body's and wall's reach this step
+    bool free = false;   // out of every other body's and wall's reach this step
+    bool blind = false;  // this step's readings are all 0 and noise left them so
     // Signed distance of the centre from each wall's line, at the last sensing.
     std::array<double, Arena::kMaxWalls> wall_distance{};
     double nearest_wall = 0.0;  // their minimum
@@ -275,7 +276,8 @@ class Simulator {
   // Writes the indices of the walls nearer than `limit` (by wall_distance) to
   // `out`, in increasing order; returns their number.
   std::size_t walls_within(const Body& b, double limit, std::uint8_t* out) const noexcept;
-  void sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
+  // Returns true when nothing is in reach (`out` all 0, no ray cast).
+  bool sense(std::size_t i, const Body& b, SensorReadings& out) const noexcept;
   // One control step with each body's command; distances_known: wall_distance
   // is up to date for the current poses. The phases below, in this order.
   void move(Rng& rng, bool distances_known) noexcept;
@@ -286,6 +288,12 @@ class Simulator {
   void step_alone_as(C& controller, Rng& rng) noexcept;
   // `steps` steps of step_alone_as, in one function.
   void run_alone(NeuralController& net, int steps, Rng& rng) noexcept;
+  // step() for several robots; kKnown: the controllers' kinds_ are set, and
+  // the learner and the Braitenberg vehicle are called without the virtual call.
+  template <bool kKnown>
+  void step_together(std::span<Controller* const> controllers, Rng& rng) noexcept;
+  // `steps` steps of step_together<true>, in one function.
+  void run_together(std::span<Controller* const> controllers, int steps, Rng& rng) noexcept;
   // The motor model and slip: the body's speeds, advance and turn for this
   // step, and the walls it may touch.
   void drive_wheels(Body& b, Rng& rng, bool distances_known) const noexcept;
@@ -332,6 +340,9 @@ class Simulator {
   Vec2 bound_at_{-kNoHit, -kNoHit};
   int steps_ = 0;  // since reset_fitness
   std::uint64_t episodes_ = 0;
+  // Per robot, the dynamic type of its controller in this episode (run_together).
+  enum class Kind : std::uint8_t { neural, braitenberg, other };
+  std::vector<Kind> kinds_;
 };
 
 }  // namespace noisebench::khepera

@@ -1,11 +1,12 @@
-// The neural controller's arithmetic (controller.hpp), inline: the
-// virtual act() calls it, and so does the simulator's one-robot step loop
-// (simulator.cpp), where it joins the step's chain of dependent operations
-// without a call. Private to the simulator library.
+// The arithmetic of the neural controller and the Braitenberg vehicle
+// (controller.hpp), inline: their virtual act() calls it, and so do the
+// simulator's step loops (simulator.cpp), where it joins the step's chain of
+// dependent operations without a call. Private to the simulator library.
 #pragma once
 
 #include <noisebench/khepera/controller.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #if defined(__SSE2__)
@@ -79,6 +80,16 @@ inline WheelCommand NeuralController::activate(const SensorReadings& s) noexcept
 
 inline WheelCommand NeuralController::activate_blind(const SensorReadings& zeros) noexcept {
   return sensors_finite_ ? activate_as<true>(zeros) : activate_as<false>(zeros);
+}
+
+inline WheelCommand BraitenbergController::respond(const SensorReadings& s) const noexcept {
+  double left = 0.0, right = 0.0;
+  for (std::size_t j = 0; j < kSensorCount; ++j) {
+    const double x = 1.0 - 2.0 * s[j];
+    left += left_[j] * x;
+    right += right_[j] * x;
+  }
+  return {std::clamp(left, -1.0, 1.0), std::clamp(right, -1.0, 1.0)};
 }
 
 }  // namespace noisebench::khepera
