@@ -11,6 +11,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <typeinfo>
 
 #if defined(__SSE2__)
@@ -560,9 +561,17 @@ template <bool kKnown>
   }
 }
 
+Simulator::Kind Simulator::kind_of(const Controller& controller) noexcept {
+  // Exact types: a class derived from them keeps the virtual call.
+  const std::type_info& type = typeid(controller);
+  if (type == typeid(NeuralController)) return Kind::neural;
+  if (type == typeid(BraitenbergController)) return Kind::braitenberg;
+  return Kind::other;
+}
+
 void Simulator::step_alone(Controller& controller, Rng& rng) noexcept {
   // The learner without the virtual call, so that its arithmetic joins the step's.
-  if (typeid(controller) == typeid(NeuralController)) {
+  if (kind_of(controller) == Kind::neural) {
     step_alone_as(static_cast<NeuralController&>(controller), rng);
   } else {
     step_alone_as(controller, rng);
@@ -888,7 +897,7 @@ void Simulator::run_episode(std::span<Controller* const> controllers, int steps,
   place_randomly(rng);
   reset_fitness();
   if (observer != nullptr) observer->on_start(*this);
-  if (observer == nullptr && bodies_.size() == 1 && typeid(*controllers[0]) == typeid(NeuralController)) {
+  if (observer == nullptr && bodies_.size() == 1 && kind_of(*controllers[0]) == Kind::neural) {
     // The most frequent episode (scenario 1, the learner, nothing watching):
     // step() without its dispatch, so that one step's state flows into the
     // next in one function.
@@ -896,12 +905,7 @@ void Simulator::run_episode(std::span<Controller* const> controllers, int steps,
   } else if (observer == nullptr && bodies_.size() > 1) {
     // Several robots, nothing watching (scenarios 2 and 3): the same, with
     // each controller's kind looked up once per episode.
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const std::type_info& type = typeid(*controllers[i]);
-      kinds_[i] = type == typeid(NeuralController)        ? Kind::neural
-                  : type == typeid(BraitenbergController) ? Kind::braitenberg
-                                                          : Kind::other;
-    }
+    for (std::size_t i = 0; i < bodies_.size(); ++i) kinds_[i] = kind_of(*controllers[i]);
     run_together(controllers, steps, rng);
   } else {
     for (int t = 0; t < steps; ++t) {

@@ -342,6 +342,7 @@ class Simulator {
   std::uint64_t episodes_ = 0;
   // Per robot, the dynamic type of its controller in this episode (run_together).
   enum class Kind : std::uint8_t { neural, braitenberg, other };
+  static Kind kind_of(const Controller& controller) noexcept;
   std::vector<Kind> kinds_;
 };
 
