@@ -10,6 +10,9 @@
 //
 //   pso/sphere/d:30/plugin   the plugin run, timed by Google Benchmark
 //   pso/sphere/d:30/hand     the hand-written loop
+//   pso/sphere/d:30/plugin_2005  the plugin `pso_2005` (velocity clamp
+//                            v_max 0.5, neighbours i-1 and i+1 without i), as
+//                            the 2005 reproduction runs it
 //   pso/sphere/d:30/pagmo2   pagmo::pso, variant 5 (pagmo's "canonical" PSO:
 //                            v <- w (v + eta1 r1 (p - x) + eta2 r2 (g - x)), r1
 //                            and r2 drawn per dimension, the rule above),
@@ -68,9 +71,9 @@ using noisebench::bench::registry;
 /// One run of the plugin; returns its believed best value.
 class PluginRun {
  public:
-  PluginRun()
+  explicit PluginRun(const std::string& plugin = "pso")
       : problem_(registry().make_problem("sphere", {{"dimension", kDim}})),
-        optimizer_(registry().make_optimizer("pso", {{"swarm_size", kSwarm}})),
+        optimizer_(registry().make_optimizer(plugin, {{"swarm_size", kSwarm}})),
         info_(problem_->info()) {}
 
   double operator()() {
@@ -181,6 +184,18 @@ void bm_plugin(benchmark::State& state) {
   }
 }
 
+/// pso_2005: the same swarm with the velocity clamp (v_max 0.5) and the
+/// neighbourhood without the particle itself, as the reproduction runs it.
+void bm_plugin_2005(benchmark::State& state) {
+  try {
+    PluginRun run("pso_2005");
+    for (auto _ : state) benchmark::DoNotOptimize(run());
+    report_per_eval(state);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
 void bm_hand(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(hand_run());
   report_per_eval(state);
@@ -260,6 +275,7 @@ int main(int argc, char** argv) {
   const std::string family = "pso/sphere/d:" + std::to_string(kDim);
   benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark((family + "/hand").c_str(), bm_hand)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((family + "/plugin_2005").c_str(), bm_plugin_2005)->Unit(benchmark::kMicrosecond);
 #if defined(NOISEBENCH_BENCH_PAGMO)
   benchmark::RegisterBenchmark((family + "/pagmo2").c_str(), bm_pagmo)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 #endif

@@ -17,6 +17,49 @@ TEST(Rng, SameSeedSameStream) {
   }
 }
 
+// next_u64_pair computes the second state straight from the first
+// (a^2 s + (a + 1) c): it must give pcg64's own sequence, draw for draw, and
+// leave the stream where two single draws would.
+TEST(Rng, PairedDrawsArePcg64sSequence) {
+  for (std::uint64_t seed : {0ULL, 1ULL, 7ULL, 0xFFFFFFFFFFFFFFFFULL, 0x123456789ABCDEFULL}) {
+    Rng paired(seed), single(seed);
+    pcg64 reference(seed, noisebench::mix64(seed ^ 0x5851F42D4C957F2DULL));
+    for (int i = 0; i < 1000; ++i) {
+      std::uint64_t a = 0, b = 0;
+      paired.next_u64_pair(a, b);
+      const std::uint64_t r0 = reference(), r1 = reference();
+      ASSERT_EQ(a, r0) << "seed " << seed << ", pair " << i;
+      ASSERT_EQ(b, r1) << "seed " << seed << ", pair " << i;
+      ASSERT_EQ(single.next_u64(), r0);
+      ASSERT_EQ(single.next_u64(), r1);
+      if (i % 3 == 0) {  // pairs and singles interleave
+        const std::uint64_t r = reference();
+        ASSERT_EQ(paired.next_u64(), r);
+        ASSERT_EQ(single.next_u64(), r);
+      }
+    }
+  }
+}
+
+// normal() takes its two uniforms as one pair: the deviates must be those of
+// the polar method on two single draws in order.
+TEST(Rng, NormalIsThePolarMethodOnConsecutiveDraws) {
+  Rng rng(2005);
+  pcg64 reference(2005, noisebench::mix64(2005 ^ 0x5851F42D4C957F2DULL));
+  const auto uniform = [&] { return static_cast<double>(reference() >> 11) * 0x1.0p-53; };
+  for (int i = 0; i < 5000; ++i) {
+    double u, v, s;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    ASSERT_EQ(rng.normal(), u * f) << "pair " << i;
+    ASSERT_EQ(rng.normal(), v * f) << "pair " << i;
+  }
+}
+
 TEST(Rng, UniformAndNormalMoments) {
   Rng rng(123);
   const int n = 200000;

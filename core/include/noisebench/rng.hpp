@@ -65,6 +65,28 @@ namespace detail {
 __extension__ using uint128 = unsigned __int128;
 }  // namespace detail
 
+/// PCG64 with one more way to draw: two outputs from one step of the state.
+/// The state advances as s' = a s + c (mod 2^128), so two steps are
+/// s'' = a^2 s + (a + 1) c, and both s' and s'' can be computed from s at
+/// once. next_pair() gives exactly what two calls of operator() give, with one
+/// multiply-add instead of two on the chain that links one draw to the next.
+/// It adds no data: the layout is pcg64's.
+class PairedPcg64 : public pcg64 {
+ public:
+  using pcg64::pcg64;
+
+  void next_pair(std::uint64_t& first, std::uint64_t& second) noexcept {
+    const state_type a = multiplier();
+    const state_type c = increment();
+    const state_type s = state_;
+    const state_type s1 = s * a + c;
+    const state_type s2 = s * (a * a) + (a + 1) * c;
+    state_ = s2;
+    first = output(s1);
+    second = output(s2);
+  }
+};
+
 /// A PCG64 generator with the distributions noisebench needs.
 /// Not thread-safe; one per purpose per run.
 class Rng {
@@ -80,8 +102,12 @@ class Rng {
   /// 64 random bits.
   std::uint64_t next_u64() noexcept { return engine_(); }
 
+  /// The next two 64-bit draws, the same as two calls of next_u64() in
+  /// order, with a shorter dependency chain between one pair and the next.
+  void next_u64_pair(std::uint64_t& first, std::uint64_t& second) noexcept { engine_.next_pair(first, second); }
+
   /// Uniform in [0, 1) with 53 random bits.
-  double uniform() noexcept { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() noexcept { return unit(engine_()); }
 
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
@@ -111,8 +137,10 @@ class Rng {
     }
     double u, v, s;
     do {
-      u = 2.0 * uniform() - 1.0;
-      v = 2.0 * uniform() - 1.0;
+      std::uint64_t a, b;
+      engine_.next_pair(a, b);  // as two calls of uniform(), in order
+      u = 2.0 * unit(a) - 1.0;
+      v = 2.0 * unit(b) - 1.0;
       s = u * u + v * v;
     } while (s >= 1.0 || s == 0.0);
     const double f = std::sqrt(-2.0 * std::log(s) / s);
@@ -149,7 +177,10 @@ class Rng {
   double student_t(double nu) noexcept { return normal() / std::sqrt(2.0 * gamma(0.5 * nu) / nu); }
 
  private:
-  pcg64 engine_;
+  /// A 64-bit draw as a uniform in [0, 1): its top 53 bits.
+  static double unit(std::uint64_t u) noexcept { return static_cast<double>(u >> 11) * 0x1.0p-53; }
+
+  PairedPcg64 engine_;
   double spare_ = 0.0;
   bool has_spare_ = false;
 };

@@ -5,7 +5,8 @@
 // (parents in columns [0, P), children in [P, 2P)), so that survival ranks one
 // vector of believed values. Everything is allocated before the first
 // evaluation; a generation allocates nothing (survival ranks a preallocated
-// index array and swaps Accumulators, which moves their storage).
+// index array, copies the survivors into a second matrix the size of the pool
+// and swaps the two, and swaps Accumulators, which moves their storage).
 #include "ga.hpp"
 #include "selection.hpp"
 
@@ -48,8 +49,8 @@ class GaRun {
         p_(s.population_size),
         pool_(objective.info().dimension, 2 * p_),
         believed_(2 * p_),
-        next_(objective.info().dimension, p_),
-        next_believed_(p_),
+        next_(objective.info().dimension, 2 * p_),
+        next_believed_(2 * p_),
         again_(p_),
         spare_(objective.info().dimension),
         history_(s.reevaluate ? 2 * p_ : 0, Accumulator(s.aggregate)),
@@ -140,8 +141,12 @@ class GaRun {
       next_believed_[s] = believed_[from];
       if (s_.reevaluate) std::swap(next_history_[s], history_[from]);
     }
-    pool_.leftCols(keep) = next_.leftCols(keep);
-    believed_.head(keep) = next_believed_.head(keep);
+    // The survivors are now in next_'s first columns: it becomes the pool
+    // (the rest of its columns are the children's, which breed() and the
+    // evaluation overwrite before they are read). keep < P happens only when
+    // the run ends after its initial population, with parents_ = keep.
+    pool_.swap(next_);
+    believed_.swap(next_believed_);
     if (s_.reevaluate) {
       for (Eigen::Index s = 0; s < keep; ++s) std::swap(history_[s], next_history_[s]);
     }
@@ -207,7 +212,7 @@ class GaRun {
   Eigen::Index p_;
   Eigen::MatrixXd pool_;      // parents | children
   Eigen::VectorXd believed_;  // believed value of each pool member
-  Eigen::MatrixXd next_;      // survival target
+  Eigen::MatrixXd next_;      // survival target, as large as the pool (they swap)
   Eigen::VectorXd next_believed_;
   Eigen::VectorXd again_;  // the parents' new evaluations
   Eigen::VectorXd spare_;  // second child of the last pair when P is odd

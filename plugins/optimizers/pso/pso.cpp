@@ -74,13 +74,15 @@ inline double low_half(std::uint64_t u) noexcept {
   return static_cast<double>(static_cast<std::int64_t>(u & 0xFFFFFFFFu));
 }
 
-/// One coordinate: the update rule, then the boundary rule.
-template <Boundary Rule, bool Bounded>
-inline void move_one(double& x, double& v, double p, double g, std::uint64_t u, const Weights& k, double lo,
-                     double hi) noexcept {
+/// One coordinate: the update rule, the velocity limit (Limited: to
+/// [-vmax, vmax]), then the boundary rule.
+template <Boundary Rule, bool Bounded, bool Limited>
+inline void move_one(double& x, double& v, double p, double g, std::uint64_t u, const Weights& k, double lo, double hi,
+                     double vmax) noexcept {
   const double a1 = k.c1 * high_half(u);
   const double a2 = k.c2 * low_half(u);
   double vj = k.w * (v + a1 * (p - x) + a2 * (g - x));
+  if constexpr (Limited) vj = std::clamp(vj, -vmax, vmax);
   double xj = x + vj;
   if constexpr (Bounded) {
     if (!(xj >= lo && xj <= hi)) keep_inside<Rule>(xj, vj, lo, hi);
@@ -101,15 +103,22 @@ inline void move_one(double& x, double& v, double p, double g, std::uint64_t u, 
 /// in the same order as move_one, so the same doubles. The boundary rule and
 /// whether the problem is bounded are template arguments, so that the loop
 /// carries no switch; the generator is copied into a local so that its state
-/// can stay in registers.
-template <Boundary Rule, bool Bounded>
+/// can stay in registers. The pair of draws comes from Rng::next_u64_pair,
+/// which computes both states from the previous one.
+///
+/// Limited: the new velocity is clamped to [-vmax_j, vmax_j] before the
+/// position moves, as std::clamp does it: max(-vmax, v) then min(vmax, .),
+/// with the operands in the order that keeps a NaN velocity NaN (SSE2's
+/// max and min return their second operand when a comparison fails).
+template <Boundary Rule, bool Bounded, bool Limited>
 void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
-                const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng, Eigen::Index first,
-                Eigen::Index last) noexcept {
+                const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
+                Rng& rng, Eigen::Index first, Eigen::Index last) noexcept {
   const Eigen::Index d = x.rows();
   const Weights k{s.w, s.pw * 0x1.0p-32, s.nw * 0x1.0p-32};
   const double* lo = Bounded ? bounds->lower.data() : nullptr;
   const double* hi = Bounded ? bounds->upper.data() : nullptr;
+  const double* vm = Limited ? vmax.data() : nullptr;
 #if defined(__SSE2__)
   // A 32-bit integer k as a double without a conversion instruction: the
   // bits of 2^52 with k in the low mantissa are the double 2^52 + k.
@@ -127,8 +136,8 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
     Eigen::Index j = 0;
 #if defined(__SSE2__)
     for (; j + 2 <= d; j += 2) {
-      const std::uint64_t u0 = local.next_u64();
-      const std::uint64_t u1 = local.next_u64();
+      std::uint64_t u0, u1;
+      local.next_u64_pair(u0, u1);
       const __m128i uu = _mm_set_epi64x(static_cast<long long>(u1), static_cast<long long>(u0));
       const __m128d h = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(_mm_srli_epi64(uu, 32), two52_bits)), two52);
       const __m128d l = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(_mm_and_si128(uu, low_mask), two52_bits)), two52);
@@ -138,7 +147,13 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
       const __m128d bracket =
           _mm_add_pd(_mm_add_pd(_mm_loadu_pd(vi + j), _mm_mul_pd(a1, _mm_sub_pd(_mm_loadu_pd(pi + j), xj))),
                      _mm_mul_pd(a2, _mm_sub_pd(_mm_loadu_pd(gi + j), xj)));
-      const __m128d vn = _mm_mul_pd(wv, bracket);
+      __m128d vn = _mm_mul_pd(wv, bracket);
+      if constexpr (Limited) {
+        const __m128d limit = _mm_loadu_pd(vm + j);
+        // std::clamp(v, -l, l) = v < -l ? -l : (l < v ? l : v)
+        // (-l by flipping the sign bit, exactly as the scalar -l, zero included)
+        vn = _mm_min_pd(limit, _mm_max_pd(_mm_xor_pd(limit, _mm_set1_pd(-0.0)), vn));
+      }
       const __m128d xn = _mm_add_pd(xj, vn);
       _mm_storeu_pd(vi + j, vn);
       _mm_storeu_pd(xi + j, xn);
@@ -154,8 +169,8 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
     }
 #endif
     for (; j < d; ++j) {
-      move_one<Rule, Bounded>(xi[j], vi[j], pi[j], gi[j], local.next_u64(), k, Bounded ? lo[j] : 0.0,
-                              Bounded ? hi[j] : 0.0);
+      move_one<Rule, Bounded, Limited>(xi[j], vi[j], pi[j], gi[j], local.next_u64(), k, Bounded ? lo[j] : 0.0,
+                                       Bounded ? hi[j] : 0.0, Limited ? vm[j] : 0.0);
     }
   }
   rng = local;
@@ -163,12 +178,19 @@ void move_swarm(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p
 
 template <Boundary Rule>
 void move_with(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixXd& p, const Eigen::MatrixXd& g,
-               const std::vector<int>& nbest, const Settings& s, const Box* bounds, Rng& rng, Eigen::Index first,
-               Eigen::Index last) noexcept {
+               const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
+               Rng& rng, Eigen::Index first, Eigen::Index last) noexcept {
+  const bool limited = vmax.size() == x.rows();
   if (bounds != nullptr) {
-    move_swarm<Rule, true>(x, v, p, g, nbest, s, bounds, rng, first, last);
+    if (limited) {
+      move_swarm<Rule, true, true>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
+    } else {
+      move_swarm<Rule, true, false>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
+    }
+  } else if (limited) {
+    move_swarm<Rule, false, true>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
   } else {
-    move_swarm<Rule, false>(x, v, p, g, nbest, s, bounds, rng, first, last);
+    move_swarm<Rule, false, false>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
   }
 }
 
@@ -188,8 +210,8 @@ inline void keep_inside(Boundary rule, double& x, double& v, double lo, double h
   }
 }
 
-/// The general move, for the options the fast path above does not cover: a
-/// velocity clamp and per-particle coefficients. Scalar, the same draw order
+/// The general move, for the option the fast path above does not cover:
+/// per-particle coefficients. Scalar, the same draw order
 /// (particle by particle; per dimension: one 64-bit draw per coordinate, per
 /// particle: one per particle) and, for each coordinate, the same operations
 /// as move_one followed by the clamp of the new velocity to [-vmax_j, vmax_j]
@@ -284,20 +306,20 @@ void move_particles(Eigen::MatrixXd& x, Eigen::MatrixXd& v, const Eigen::MatrixX
                     const std::vector<int>& nbest, const Settings& s, const Box* bounds, const Eigen::VectorXd& vmax,
                     Rng& rng, Eigen::Index first, Eigen::Index last) noexcept {
   if (s.boundary == Boundary::none) bounds = nullptr;
-  if (s.coefficients != Coefficients::per_dimension || vmax.size() > 0) {
+  if (s.coefficients != Coefficients::per_dimension) {
     move_general(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
     return;
   }
   switch (s.boundary) {
     case Boundary::clamp:
-      move_with<Boundary::clamp>(x, v, p, g, nbest, s, bounds, rng, first, last);
+      move_with<Boundary::clamp>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
       break;
     case Boundary::reflect:
-      move_with<Boundary::reflect>(x, v, p, g, nbest, s, bounds, rng, first, last);
+      move_with<Boundary::reflect>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
       break;
     case Boundary::clamp_zero_velocity:
     case Boundary::none:  // bounds is null: no rule applies
-      move_with<Boundary::clamp_zero_velocity>(x, v, p, g, nbest, s, bounds, rng, first, last);
+      move_with<Boundary::clamp_zero_velocity>(x, v, p, g, nbest, s, bounds, vmax, rng, first, last);
       break;
   }
 }

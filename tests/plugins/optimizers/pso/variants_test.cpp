@@ -77,8 +77,9 @@ Trace run_plugin(const json& params, int d, std::int64_t budget, std::uint64_t s
 /// order.
 struct Reference {
   int n = 2, d = 1;
-  double v_init = 0.5, v_max = 0.0;  // v_max: fraction of the width, 0 = none
-  bool bounded = true;               // false: boundary none
+  double v_init = 0.5, v_max = 0.0;          // v_max: fraction of the width, 0 = none
+  bool bounded = true;                       // false: boundary none
+  std::string rule = "clamp_zero_velocity";  // or clamp, reflect (bounded only)
   bool self = true, async = false, positions = false, per_particle = false;
   noisebench::pso::Topology topology = noisebench::pso::Topology::global;
 
@@ -117,8 +118,15 @@ struct Reference {
         if (v_max > 0) vj = std::clamp(vj, -v_max * width, v_max * width);
         double xj = x(j, i) + vj;
         if (bounded && (xj < kLo || xj > kHi)) {
-          xj = std::clamp(xj, kLo, kHi);
-          vj = 0.0;
+          if (rule == "reflect") {  // fold into the box, as between two mirrors
+            double t = std::fmod(xj - kLo, 2.0 * width);
+            if (t < 0.0) t += 2.0 * width;
+            xj = kLo + (t <= width ? t : 2.0 * width - t);
+            vj = -vj;
+          } else {
+            xj = std::clamp(xj, kLo, kHi);
+            if (rule == "clamp_zero_velocity") vj = 0.0;
+          }
         }
         v(j, i) = vj;
         x(j, i) = xj;
@@ -210,6 +218,44 @@ TEST(PsoVariants, VelocityClampNeverExceedsVmax) {
     free_largest = std::max(free_largest, (free[k] - free[k - n]).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(free_largest, 1.0);
+}
+
+// The clamped velocity takes the same paired, two-coordinates-at-a-time path
+// as the default move: every evaluated point must be the scalar rule's to
+// the bit, for every boundary rule, an odd dimension (the last coordinate
+// moves alone) and a limit the velocities reach often.
+TEST(PsoVariants, VelocityClampedMovesAreTheScalarRuleToTheBit) {
+  for (const char* rule : {"clamp_zero_velocity", "clamp", "reflect", "none"}) {
+    for (const double v_max : {0.02, 0.1}) {
+      SCOPED_TRACE(std::string(rule) + ", v_max " + std::to_string(v_max));
+      const int n = 4, d = 5;
+      json params = base(n);
+      params["v_max"] = v_max;
+      params["v_init"] = 1.0;
+      params["boundary"] = rule;
+      Reference ref;
+      ref.n = n;
+      ref.d = d;
+      ref.v_init = 1.0;
+      ref.v_max = v_max;
+      ref.bounded = std::string(rule) != "none";
+      if (ref.bounded) ref.rule = rule;
+      const auto got = run_plugin(params, d, 40 * n, 11).points;
+      const auto want = ref.run(40 * n, 11);
+      ASSERT_EQ(got.size(), want.size());
+      int clamped = 0;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        for (int j = 0; j < d; ++j) {
+          ASSERT_EQ(got[k][j], want[k][j]) << "point " << k << ", coordinate " << j;
+          if (k >= static_cast<std::size_t>(n) &&
+              std::abs(got[k][j] - got[k - n][j]) >= v_max * (kHi - kLo) * (1 - 1e-12)) {
+            ++clamped;
+          }
+        }
+      }
+      EXPECT_GT(clamped, 10);  // the limit is reached, so the clamp is exercised
+    }
+  }
 }
 
 TEST(PsoVariants, FirstClampedStepComputedByHand) {
