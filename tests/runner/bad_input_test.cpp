@@ -163,8 +163,8 @@ TEST(BadInput, ReadersRefuseADamagedStoreUnlessToldToSkip) {
   text.insert(second, "junk{\n");  // line 3 of 5
   test::write_file(dir / "out" / "runs.jsonl", text);
   const std::string file = (dir / "out" / "runs.jsonl").string();
-  for (const std::string cmd : {"report " + q(dir / "out") + " --no-figures -q", "export " + q(dir / "out") + " -q",
-                                "merge " + q(dir / "out") + " --out " + q(dir / "merged") + " -q"}) {
+  for (const std::string& cmd : {"report " + q(dir / "out") + " --no-figures -q", "export " + q(dir / "out") + " -q",
+                                 "merge " + q(dir / "out") + " --out " + q(dir / "merged") + " -q"}) {
     const auto r = test::noisebench(cmd);
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
     EXPECT_NE(r.out.find(file + ":3: not valid JSON"), std::string::npos) << cmd << ": " << r.out;
@@ -188,10 +188,10 @@ TEST(BadInput, OutputsThatCannotBeWrittenAreUserErrors) {
   test::TempDir dir;
   make_store(dir);
   test::write_file(dir / "file", "x");
-  for (const std::string cmd : {"run " + q(dir / "m.json") + " --out " + q(dir / "file"),
-                                "report " + q(dir / "out") + " --no-figures --out " + q(dir / "file"),
-                                "export " + q(dir / "out") + " --out " + q(dir / "file"),
-                                "merge " + q(dir / "out") + " --out " + q(dir / "file")}) {
+  for (const std::string& cmd : {"run " + q(dir / "m.json") + " --out " + q(dir / "file"),
+                                 "report " + q(dir / "out") + " --no-figures --out " + q(dir / "file"),
+                                 "export " + q(dir / "out") + " --out " + q(dir / "file"),
+                                 "merge " + q(dir / "out") + " --out " + q(dir / "file")}) {
     const auto r = test::noisebench(cmd + " -q");
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.out;
     EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;

@@ -137,7 +137,9 @@ TEST(BbobNoisyNoise, AtTheOptimumCocosRuleAddsTheOffsetAndThe2009RuleReturnsFopt
     legacy.evaluate(x, b, r2);
     coco.evaluate_true(x, t);
     EXPECT_EQ(b[0], t[0]) << id;
-    if (id != 115) EXPECT_NEAR(a[0] - t[0], kOffset, 1e-12) << id;  // g = 0: only the offset
+    if (id != 115) {
+      EXPECT_NEAR(a[0] - t[0], kOffset, 1e-12) << id;  // g = 0: only the offset
+    }
   }
 }
 
