@@ -174,21 +174,12 @@ void report_per_eval(benchmark::State& state) {
       static_cast<double>(kBudget), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void bm_plugin(benchmark::State& state) {
+/// One plugin's runs: `pso`, or `pso_2005` (the same swarm with the velocity
+/// clamp v_max 0.5 and the neighbourhood without the particle itself, as the
+/// reproduction runs it).
+void bm_plugin(benchmark::State& state, const char* plugin) {
   try {
-    PluginRun run;
-    for (auto _ : state) benchmark::DoNotOptimize(run());
-    report_per_eval(state);
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-  }
-}
-
-/// pso_2005: the same swarm with the velocity clamp (v_max 0.5) and the
-/// neighbourhood without the particle itself, as the reproduction runs it.
-void bm_plugin_2005(benchmark::State& state) {
-  try {
-    PluginRun run("pso_2005");
+    PluginRun run(plugin);
     for (auto _ : state) benchmark::DoNotOptimize(run());
     report_per_eval(state);
   } catch (const std::exception& e) {
@@ -273,9 +264,9 @@ void bm_ratio(benchmark::State& state) {
 
 int main(int argc, char** argv) {
   const std::string family = "pso/sphere/d:" + std::to_string(kDim);
-  benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((family + "/plugin").c_str(), bm_plugin, "pso")->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark((family + "/hand").c_str(), bm_hand)->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark((family + "/plugin_2005").c_str(), bm_plugin_2005)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark((family + "/plugin_2005").c_str(), bm_plugin, "pso_2005")->Unit(benchmark::kMicrosecond);
 #if defined(NOISEBENCH_BENCH_PAGMO)
   benchmark::RegisterBenchmark((family + "/pagmo2").c_str(), bm_pagmo)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 #endif
