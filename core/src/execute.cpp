@@ -24,6 +24,7 @@ class TraceObserver final : public Observer {
   }
 
   void on_iteration(const IterationReport& r) noexcept override {
+    ++iterations_;
     double truth = std::numeric_limits<double>::quiet_NaN();
     if (info_.has_true_value && r.recommendation.size() == info_.dimension) {
       try {
@@ -44,6 +45,8 @@ class TraceObserver final : public Observer {
   }
 
   std::string take() { return std::move(csv_); }
+  /// Iteration reports received so far.
+  std::int64_t iterations() const noexcept { return iterations_; }
   const std::string& error() const noexcept { return error_; }
 
  private:
@@ -53,6 +56,7 @@ class TraceObserver final : public Observer {
   Eigen::VectorXd f_;
   std::string csv_;
   std::string error_;
+  std::int64_t iterations_ = 0;
 };
 
 }  // namespace
@@ -95,7 +99,18 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     TraceObserver trace(*problem, info, objective);
     RunContext context{init, algorithm, trace};
 
-    OptimizerResult result = optimizer->run(objective, context);
+    OptimizerResult result;
+    try {
+      result = optimizer->run(objective, context);
+    } catch (...) {
+      // The run fails, but it used evaluations and may have reported
+      // iterations: record them and the trace so far, so that the anytime
+      // measures count the failed run at the evaluations it spent.
+      rec.evaluations = objective.used();
+      rec.iterations = trace.iterations();
+      out.trace_csv = trace.take();
+      throw;
+    }
     rec.evaluations = objective.used();
     rec.iterations = result.iterations;
     rec.message = result.message;

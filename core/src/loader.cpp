@@ -216,18 +216,31 @@ void Registry::load_directory(const fs::path& dir) {
     if (entry.is_regular_file() && entry.path().extension() == ".so") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) load_library(f);
+  for (const auto& f : files) load_library(f, true);
 }
 
 namespace {
 
 boost::dll::shared_library open_library(const fs::path& path) {
+  // Opened once by hand first, for dlerror()'s reason (Boost's message ends
+  // with an unrelated errno); the handle Boost then takes shares the load.
+  void* probe = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (probe == nullptr) {
+    const char* why = ::dlerror();
+    std::string reason = why != nullptr ? why : "unknown reason";
+    if (reason.find("undefined symbol") != std::string::npos) {
+      reason += "; it was built against another noisebench SDK or C++ standard library ABI: " + rebuild_hint(path);
+    }
+    throw PluginLoadError(fmt::format("{}: cannot load library: {}", path.string(), reason));
+  }
   boost::dll::shared_library lib;
   try {
-    lib.load(path.string(), boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
+    lib.load(path.string(), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
+    ::dlclose(probe);
     throw PluginLoadError(fmt::format("{}: cannot load library: {}", path.string(), e.what()));
   }
+  ::dlclose(probe);
   return lib;
 }
 
@@ -325,12 +338,13 @@ ComponentInfo describe_component(const noisebench_component& c, std::uint32_t i,
 
 }  // namespace
 
-void Registry::load_library(const fs::path& file) {
+void Registry::load_library(const fs::path& file, bool skip_non_plugin) {
   std::error_code ec;
   const fs::path path = fs::weakly_canonical(file, ec);
   if (std::find(libraries_.begin(), libraries_.end(), path) != libraries_.end()) return;
   if (!fs::exists(path)) throw PluginLoadError(fmt::format("{}: no such plugin library", file.string()));
   boost::dll::shared_library lib = open_library(path);
+  if (skip_non_plugin && !lib.has(NOISEBENCH_ENTRY_SYMBOL)) return;
   check_entry_symbol(lib, path);
   const noisebench_descriptor* d = read_descriptor(lib, path);
 

@@ -264,8 +264,11 @@ std::string fill_label(const Ctx& ctx, const std::string& label, const json& par
     if (const auto colon = name.find(':'); colon != std::string::npos) {
       const std::string spec = name.substr(colon + 1);
       name = name.substr(0, colon);
-      if (spec.size() < 2 || spec[0] != '0' || spec.find_first_not_of("0123456789") != std::string::npos) {
-        ctx.fail(pointer, "label", "write a placeholder as {name} or {name:0W} (W digits, zero-padded)", label);
+      // W is 1 to 20 digits wide: a whole number has at most 20 characters.
+      const bool digits =
+          spec.size() >= 2 && spec[0] == '0' && spec.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || spec.size() > 3 || std::stoi(spec.substr(1)) < 1 || std::stoi(spec.substr(1)) > 20) {
+        ctx.fail(pointer, "label", "write a placeholder as {name} or {name:0W} (W from 1 to 20, zero-padded)", label);
       }
       width = std::stoi(spec.substr(1));
     }
@@ -275,9 +278,16 @@ std::string fill_label(const Ctx& ctx, const std::string& label, const json& par
       ctx.fail(pointer, "label", fmt::format("name a parameter in {{{}}}", name), label, did_you_mean(name, names));
     }
     const json& v = params.at(name);
-    if (width > 0 && v.is_number_integer()) {
+    if (width > 0 && !v.is_number_integer()) {
+      ctx.fail(pointer, "label",
+               fmt::format("pad only whole numbers with {{{}:0{}}}; '{}' is {}", name, width, name, value_text(v)),
+               label);
+    }
+    if (width > 0) {
       const auto n = v.get<std::int64_t>();
-      out += fmt::format("{}{:0{}}", n < 0 ? "-" : "", n < 0 ? -n : n, width);
+      const std::uint64_t magnitude =
+          n < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+      out += fmt::format("{}{:0{}}", n < 0 ? "-" : "", magnitude, width);
     } else {
       out += value_text(v);
     }

@@ -104,6 +104,10 @@ std::string slug(const std::string& s) {
       gap = true;
     }
   }
+  for (char& c : out) {
+    if (c != '.') break;
+    c = '_';
+  }
   return out.empty() ? std::string("x") : out;
 }
 

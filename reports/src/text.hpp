@@ -21,7 +21,10 @@ std::string md_escape(const std::string& s);
 /// Quotes a CSV field when it holds a comma, quote or line break.
 std::string csv_field(const std::string& s);
 
-/// A file-name-safe form of a label: [A-Za-z0-9._-] kept, runs of others -> '_'.
+/// A file-name-safe form of a label: [A-Za-z0-9._-] kept, runs of others ->
+/// '_', and never a name that starts with '.' (so never "." or "..", which
+/// would write into or above the output directory, nor a hidden file): the
+/// leading dots become '_'.
 std::string slug(const std::string& s);
 
 /// A number with `digits` significant digits; "-" for NaN.

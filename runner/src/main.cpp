@@ -21,9 +21,12 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <string>
 
 namespace {
 
@@ -48,15 +51,41 @@ struct Parsed {
   int exit_code = kExitOk;
 };
 
+/// A whole number of at least `least`, with a one-line message naming the
+/// rule and the value (CLI11's own range checks print the largest double in
+/// full, and an unsigned option would take "-1" as 2^64 - 1).
+CLI::Validator whole_at_least(unsigned long long least) {
+  return {[least](const std::string& s) -> std::string {
+            unsigned long long v = 0;
+            const char* end = s.data() + s.size();
+            const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+            if (ec == std::errc() && ptr == end && v >= least) return {};
+            return fmt::format("must be a whole number >= {}, got '{}'", least, s);
+          },
+          fmt::format("INT>={}", least)};
+}
+
+/// A number in [lo, hi] (NaN is not: CLI11's Range lets it through).
+CLI::Validator number_in(double lo, double hi) {
+  return {[lo, hi](const std::string& s) -> std::string {
+            double v = 0;
+            const char* end = s.data() + s.size();
+            const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+            if (ec == std::errc() && ptr == end && v >= lo && v <= hi) return {};
+            return fmt::format("must be a number in [{}, {}], got '{}'", lo, hi, s);
+          },
+          fmt::format("NUMBER in [{}, {}]", lo, hi)};
+}
+
 /// Adds --max-cells and --max-runs to a command that reads a matrix.
 void add_limit_options(CLI::App& cmd, MatrixLimits& limits) {
   cmd.add_option("--max-cells", limits.max_cells,
                  fmt::format("largest number of cells the matrix may expand to (default {})", MatrixLimits{}.max_cells))
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
   cmd.add_option("--max-runs", limits.max_runs,
                  fmt::format("largest number of runs (cells x runs) the matrix may expand to (default {})",
                              MatrixLimits{}.max_runs))
-      ->check(CLI::PositiveNumber);
+      ->check(whole_at_least(1));
 }
 
 void add_run(CLI::App& app, Parsed& p) {
@@ -71,7 +100,7 @@ void add_run(CLI::App& app, Parsed& p) {
   cmd->add_option("-j,--jobs", o.jobs,
                   "parallel runs (default: all cores; under MPI, per rank: the cores shared "
                   "among the node's ranks)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_at_least(0));
   cmd->add_option("--shard", o.shard,
                   "run only slice K of N of the run list (K/N, 1 <= K <= N), for job arrays; "
                   "combine the stores with `noisebench merge`");
@@ -131,7 +160,7 @@ void add_report(CLI::App& app, Parsed& p) {
   cmd->add_option("-o,--out", o.out, "report directory (default: RESULTS/report)");
   cmd->add_option("--rows", o.rows, "table rows: auto, noise or problem (default: auto)");
   cmd->add_option("--alpha", o.alpha, "significance level of the rank-sum marker (default: 0.05)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(0.0, 1.0));
   cmd->add_flag("--no-figures", o.no_figures, "write figure data and scripts but do not run gnuplot");
   cmd->add_option("--gnuplot", o.gnuplot, "gnuplot executable (default: gnuplot on PATH)");
   cmd->add_option("--targets-per-decade", o.per_decade,
@@ -183,10 +212,10 @@ void add_replay(CLI::App& app, Parsed& p) {
   ReplayOptions& o = p.replay;
   auto* cmd = app.add_subcommand("replay", "re-play one evaluation of a run's recommendation and record it");
   cmd->add_option("results", o.results, "results directory written by noisebench run")->required();
-  cmd->add_option("--cell", o.cell, "cell index (cells.json)")->required();
-  cmd->add_option("--run", o.run, "run index")->required();
+  cmd->add_option("--cell", o.cell, "cell index (cells.json)")->required()->check(whole_at_least(0));
+  cmd->add_option("--run", o.run, "run index")->required()->check(whole_at_least(0));
   cmd->add_option("--x", o.x, "replay this point instead of the run's recommendation")->delimiter(',');
-  cmd->add_option("--seed", o.seed, "seed of the replayed evaluation (default 0)");
+  cmd->add_option("--seed", o.seed, "seed of the replayed evaluation (default 0)")->check(whole_at_least(0));
   cmd->add_option("-o,--out", o.out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)");
   cmd->add_flag("--skip-bad", o.skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&p] { p.exit_code = replay_command(p.replay, p.g); });
@@ -199,7 +228,7 @@ void add_evaluate(CLI::App& app, Parsed& p) {
   cmd->add_option("--params", o.params, "the component's parameters as a JSON object (default {})");
   cmd->add_option("--points", o.points, "file of points, one per line (numbers or a JSON array); - for stdin");
   cmd->add_flag("--true", o.true_value, "print the noise-free value (evaluate_true) instead of evaluate");
-  cmd->add_option("--seed", o.seed, "seed of the problem's Rng for evaluate (default 0)");
+  cmd->add_option("--seed", o.seed, "seed of the problem's Rng for evaluate (default 0)")->check(whole_at_least(0));
   cmd->callback([&p] { p.exit_code = evaluate_command(p.evaluate, p.g); });
 }
 

@@ -100,6 +100,31 @@ TEST(Loader, MissingEntrySymbol) {
                                  "with NOISEBENCH_PLUGIN)");
 }
 
+TEST(Loader, ALibraryWithoutTheEntrySymbolInADirectoryIsPassedOver) {
+  // A helper library built next to a plugin is not an error when the
+  // directory is scanned; asked for by name, it still is.
+  Registry reg;
+  reg.load_directory(fixture("no_entry").parent_path());
+  EXPECT_TRUE(reg.libraries().empty());
+  EXPECT_THROW(reg.load_library(fixture("no_entry")), PluginLoadError);
+}
+
+TEST(Loader, APluginBuiltAgainstAnotherStringAbiIsRefusedWhenOpened) {
+  // Its calls into the SDK name symbols the SDK does not have: the loader
+  // resolves them at once and refuses the library, instead of the process
+  // dying at the first call (in the plugin's registration).
+  const auto lib = fs::weakly_canonical(fixture("old_cxx_abi"));
+  const std::string msg = load_error(lib);
+  EXPECT_EQ(msg.rfind(lib.string() + ": cannot load library: " + lib.string() + ": undefined symbol: _ZN", 0), 0u)
+      << msg;
+  EXPECT_NE(msg.find("; it was built against another noisebench SDK or C++ standard library ABI: rebuild "
+                     "libold_cxx_abi.so against noisebench"),
+            std::string::npos)
+      << msg;
+  Registry reg;
+  EXPECT_THROW(reg.load_directory(lib.parent_path()), PluginLoadError);
+}
+
 TEST(Loader, AnEntrySymbolThatIsAFunctionIsNotAPlugin) {
   // Read as the alias it should be, the function's first bytes would be
   // called as a pointer: a crash. The loader checks the symbol's type first.

@@ -1,6 +1,7 @@
 #include <noisebench/error.hpp>
 #include <noisebench/matrix.hpp>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -106,6 +107,18 @@ TEST(Matrix, LabelTemplatesFillInParameters) {
             "(at /problems/0/label)");
   d["problems"][0]["label"] = "f{function:2}";
   EXPECT_NE(error_of(d).find("write a placeholder as {name} or {name:0W}"), std::string::npos);
+  // A width too large to parse, or beyond any whole number's length.
+  for (const char* label : {"d{dimension:0999999999999}", "d{dimension:021}", "d{dimension:00}"}) {
+    d["problems"][0]["label"] = label;
+    EXPECT_EQ(error_of(d), fmt::format("m.json: label must write a placeholder as {{name}} or {{name:0W}} (W from 1 "
+                                       "to 20, zero-padded), got \"{}\" (at /problems/0/label)",
+                                       label));
+  }
+  // Padding is for whole numbers only.
+  d["problems"][0] = json::parse(R"({"plugin": "sphere", "label": "s{lower:03}", "sweep": {"lower": [-0.5, -1]}})");
+  EXPECT_EQ(error_of(d),
+            "m.json: label must pad only whole numbers with {lower:03}; 'lower' is -0.5, got \"s{lower:03}\" "
+            "(at /problems/0/label)");
 }
 
 TEST(Matrix, NoiseStacksAndNoiseFree) {

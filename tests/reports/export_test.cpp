@@ -7,6 +7,7 @@
 
 #include <noisebench/reports/export.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <unistd.h>
@@ -121,10 +122,11 @@ void write(const fs::path& file, const std::string& text) {
 
 }  // namespace
 
-TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
-  // One run: improvements to 5 at 10 evaluations, then 3 and 2 both at 20;
-  // 30 evaluations used in all. Expected rows: 10 5, 20 2, 30 2.
-  const fs::path dir = fs::temp_directory_path() / ("noisebench-ioh-same-count-" + std::to_string(::getpid()));
+namespace {
+
+/// A store of one sphere run in `dir` with the given labels: improvements to
+/// 5 at 10 evaluations, then 3 and 2 both at 20; 30 evaluations used in all.
+void write_one_run_store(const fs::path& dir, const std::string& problem_label, const std::string& optimizer_label) {
   fs::remove_all(dir);
   write(
       dir / "cells.json",
@@ -132,9 +134,10 @@ TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
            {"cells",
             json::array({{{"cell", 0},
                           {"budget", 30},
-                          {"problem", {{"plugin", "sphere"}, {"label", "sphere"}, {"params", {{"dimension", 2}}}}},
+                          {"problem", {{"plugin", "sphere"}, {"label", problem_label}, {"params", {{"dimension", 2}}}}},
                           {"noise", {{"label", "none"}, {"layers", json::array()}}},
-                          {"optimizer", {{"plugin", "random_search"}, {"label", "rs"}, {"params", json::object()}}}}})}}
+                          {"optimizer",
+                           {{"plugin", "random_search"}, {"label", optimizer_label}, {"params", json::object()}}}}})}}
           .dump());
   write(dir / "traces" / "t.csv",
         "iteration,evaluations,true_value,believed,population_mean,positions_mean\n"
@@ -148,6 +151,14 @@ TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
                                  {"recommendation", {0.1, 0.2}}}
                                     .dump() +
                                 "\n");
+}
+
+}  // namespace
+
+TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
+  // Expected rows: 10 5, 20 2, 30 2.
+  const fs::path dir = fs::temp_directory_path() / ("noisebench-ioh-same-count-" + std::to_string(::getpid()));
+  write_one_run_store(dir, "sphere", "rs");
   const auto data = noisebench::reports::load_results(dir, nullptr);
   const auto files = noisebench::reports::export_iohprofiler(data, dir / "ioh");
   fs::path dat;
@@ -156,5 +167,28 @@ TEST(Export, IohKeepsTheBetterOfTwoImprovementsAtOneCount) {
   }
   ASSERT_FALSE(dat.empty());
   EXPECT_EQ(read_file(dat), "evaluations raw_y\n10 5\n20 2\n30 2\n");
+  fs::remove_all(dir);
+}
+
+TEST(Export, LabelsOfDotsStayInsideTheExportDirectory) {
+  // Labels name folders and files: ".." must not climb out of the export.
+  const fs::path dir = fs::temp_directory_path() / ("noisebench-ioh-dots-" + std::to_string(::getpid()));
+  write_one_run_store(dir, "..", "..");
+  const auto data = noisebench::reports::load_results(dir, nullptr);
+  const auto files = noisebench::reports::export_iohprofiler(data, dir / "ioh");
+  ASSERT_EQ(files.size(), 2u);
+  for (const auto& f : files) {
+    const fs::path where = fs::weakly_canonical(dir / "ioh" / f);
+    const auto rel = where.lexically_relative(fs::weakly_canonical(dir / "ioh"));
+    EXPECT_NE(*rel.begin(), "..") << f;
+    EXPECT_NE(f.string().front(), '.') << f;
+    EXPECT_TRUE(fs::exists(where)) << where;
+  }
+  EXPECT_EQ(files[0].begin()->string(), "__");
+  // Only the store's own files beside the export.
+  std::vector<std::string> top;
+  for (const auto& e : fs::directory_iterator(dir)) top.push_back(e.path().filename().string());
+  std::sort(top.begin(), top.end());
+  EXPECT_EQ(top, (std::vector<std::string>{"cells.json", "ioh", "runs.jsonl", "traces"}));
   fs::remove_all(dir);
 }

@@ -1,4 +1,5 @@
 // noisebench replay: a run's recommendation re-played on the robot task.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -31,4 +32,102 @@ TEST(Replay, WritesTheTrajectoryOfARunsRecommendation) {
   r = test::noisebench("replay '" + out + "' --cell 0 --run 0 --x 1,2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "noisebench: error: replay: the point must have 22 values, got 2\n");
+}
+
+namespace {
+
+/// A small robot store and a sphere store in `dir`.
+void robot_and_sphere_stores(const test::TempDir& dir) {
+  test::write_file(dir / "k.json", R"({"name": "k", "runs": 1, "budget": {"evaluations": 20},
+    "problems": [{"plugin": "khepera", "params": {"steps": 20}}],
+    "optimizers": [{"plugin": "random_search", "params": {"batch_size": 10}}],
+    "assessment": {"selection_samples": 1, "final_samples": 2}})");
+  test::write_file(dir / "s.json", R"({"name": "s", "runs": 1, "budget": {"evaluations": 20},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 2}}],
+    "optimizers": [{"plugin": "random_search"}]})");
+  ASSERT_EQ(
+      test::noisebench("run '" + (dir / "k.json").string() + "' --out '" + (dir / "k").string() + "' -q").exit_code, 0);
+  ASSERT_EQ(
+      test::noisebench("run '" + (dir / "s.json").string() + "' --out '" + (dir / "s").string() + "' -q").exit_code, 0);
+}
+
+}  // namespace
+
+TEST(Replay, NeverReplacesTheStoresOwnFilesNorWritesThroughALink) {
+  test::TempDir dir;
+  robot_and_sphere_stores(dir);
+  const std::string k = (dir / "k").string();
+  const std::string runs = test::read_file(dir / "k" / "runs.jsonl");
+  const std::string matrix = test::read_file(dir / "k" / "matrix.json");
+  for (const char* target : {"runs.jsonl", "matrix.json", "traces/c0000_r0000.csv"}) {
+    const std::string file = (dir / "k" / target).string();
+    const auto r = test::noisebench(fmt::format("replay '{}' --cell 0 --run 0 -o '{}'", k, file));
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_EQ(r.out, fmt::format("noisebench: error: replay: -o inside the results directory must be under its "
+                                 "trajectories/ folder (the store's own files are not replaced), got '{}'\n",
+                                 file));
+  }
+  EXPECT_EQ(test::read_file(dir / "k" / "runs.jsonl"), runs);
+  EXPECT_EQ(test::read_file(dir / "k" / "matrix.json"), matrix);
+
+  // A link where the recording would go: refused, its target untouched.
+  std::filesystem::create_directories(dir / "k" / "trajectories");
+  test::write_file(dir / "victim", "keep");
+  std::filesystem::create_symlink(dir / "victim", dir / "k" / "trajectories" / "c0000_r0000.trajectory.json");
+  auto r = test::noisebench("replay '" + k + "' --cell 0 --run 0");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("is a symbolic link"), std::string::npos) << r.out;
+  EXPECT_EQ(test::read_file(dir / "victim"), "keep");
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 -o '" + (dir / "plain.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;  // a plain new file outside the store
+  std::filesystem::create_symlink(dir / "victim", dir / "outside-link");
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 -o '" + (dir / "outside-link").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: replay: -o must not be a symbolic link, got '" +
+                       (dir / "outside-link").string() + "'\n");
+  EXPECT_EQ(test::read_file(dir / "victim"), "keep");
+
+  // trajectories/ itself a link to a directory elsewhere.
+  std::filesystem::remove_all(dir / "k" / "trajectories");
+  std::filesystem::create_directories(dir / "elsewhere");
+  std::filesystem::create_directory_symlink(dir / "elsewhere", dir / "k" / "trajectories");
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("trajectories: is a symbolic link"), std::string::npos) << r.out;
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 -o '" + k + "/trajectories/a.json'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("trajectories: is a symbolic link"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "elsewhere"));
+}
+
+TEST(Replay, UserMistakesAreUsageErrorsWithOneLine) {
+  test::TempDir dir;
+  robot_and_sphere_stores(dir);
+  const std::string k = (dir / "k").string();
+  const std::string s = (dir / "s").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"replay '" + s + "' --cell 0 --run 0",
+       "noisebench: error: replay: cell 0 run 0: problem 'sphere': record failed: this problem cannot record an "
+       "evaluation\n"},
+      {"replay '" + k + "' --cell 0 --run 0 --x nan,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+       "noisebench: error: replay: cell 0 run 0: problem 'khepera': record failed: the candidate has a non-finite "
+       "weight\n"},
+      {"replay '" + k + "' --cell 0 --run 0 -o '" + dir.path().string() + "'",
+       "noisebench: error: replay: -o must name a file, got the directory '" + dir.path().string() + "'\n"},
+      {"replay '" + k + "' --cell 0 --run 0 -o '" + (dir / "no" / "x.json").string() + "'",
+       "noisebench: error: replay: -o must be in an existing directory, got '" + (dir / "no" / "x.json").string() +
+           "' (no directory '" + (dir / "no").string() + "')\n"},
+      {"replay '" + k + "' --cell -1 --run 0",
+       "noisebench: error: --cell: must be a whole number >= 0, got '-1' (see noisebench --help)\n"},
+      {"replay '" + k + "' --cell 0 --run 0 --seed -1",
+       "noisebench: error: --seed: must be a whole number >= 0, got '-1' (see noisebench --help)\n"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = test::noisebench(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.out;
+    EXPECT_EQ(r.out, message) << command;
+  }
+  // Nothing half-written was left behind.
+  EXPECT_FALSE(std::filesystem::exists(dir / "s" / "trajectories" / "c0000_r0000.trajectory.json.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "k" / "trajectories" / "c0000_r0000.trajectory.json"));
 }

@@ -76,6 +76,59 @@ TEST(Run, ResumeRunsExactlyTheMissingRuns) {
   EXPECT_EQ(test::runs_without_timing(dir / "part"), test::runs_without_timing(dir / "full"));
 }
 
+TEST(Run, ARunWhoseOptimizerThrowsKeepsItsEvaluationsAndTrace) {
+  // pso_avg's power mean refuses values <= 0, which noise on a sphere gives
+  // once the swarm nears the optimum: the optimizer throws after a few
+  // iterations (3 and 4 with these seeds).
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({
+    "name": "throws", "runs": 2, "budget": {"evaluations": 2000},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 2}}],
+    "noise": [{"plugin": "gaussian", "params": {"sigma": 1}}],
+    "optimizers": [{"plugin": "pso_avg", "params": {"swarm_size": 10, "aggregate": {"power": 2}}}]})");
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const auto runs = test::runs_without_timing(dir / "out");
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& j : runs) {
+    EXPECT_EQ(j.at("status"), "failed");
+    EXPECT_NE(j.at("error").get<std::string>().find("power mean is defined for positive values only"),
+              std::string::npos)
+        << j.dump();
+    // Iterations of 10 moves and 10 re-evaluations came before the throw.
+    EXPECT_GE(j.at("evaluations").get<int>(), 30) << j.dump();
+    EXPECT_LT(j.at("evaluations").get<int>(), 2000) << j.dump();
+    EXPECT_GE(j.at("iterations").get<int>(), 1) << j.dump();
+    ASSERT_NE(j.at("trace").get<std::string>(), "") << j.dump();
+    // The trace's last row comes before the throw: at most the evaluations recorded.
+    const std::string csv = test::read_file(dir / "out" / j.at("trace").get<std::string>());
+    const std::size_t last = csv.rfind('\n', csv.size() - 2) + 1;
+    const std::string row = csv.substr(last);
+    const std::string evals = row.substr(row.find(',') + 1, row.find(',', row.find(',') + 1) - row.find(',') - 1);
+    EXPECT_GT(std::stoll(evals), 0) << csv;
+    EXPECT_LE(std::stoll(evals), j.at("evaluations").get<long long>()) << csv;
+  }
+}
+
+TEST(Run, AResamplingSwarmWhoseBudgetCannotCompleteOneParticleFails) {
+  // 1000 samples per particle, 100 evaluations: no particle is ever
+  // evaluated in full, so there is nothing to recommend.
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "er", "runs": 1, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 3}}], "noise": [{"plugin": "gaussian"}],
+    "optimizers": [{"plugin": "pso_er", "params": {"samples": 1000}}]})");
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "out") + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const auto runs = test::runs_without_timing(dir / "out");
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].at("status"), "failed");
+  EXPECT_EQ(runs[0].at("error"),
+            "optimizer 'pso_er': run failed: the budget ended before any particle had all its 1000 samples (100 "
+            "evaluations used): raise the budget or lower samples");
+  EXPECT_EQ(runs[0].at("evaluations"), 100);
+  EXPECT_TRUE(runs[0].at("value").is_null());
+}
+
 TEST(Run, FailingRunsAreRecordedAndTheMatrixGoesOn) {
   test::TempDir dir;
   test::write_file(dir / "m.json", R"({

@@ -63,10 +63,20 @@ mkdir -p "$headers"
   echo 'if(TARGET noisebench::core)'
   echo '  message(FATAL_ERROR "the installed package defines the host target noisebench::core")'
   echo 'endif()'
+  # The package's paths point into this prefix, not where its dependencies live.
+  echo 'foreach(v noisebench_INCLUDE_DIR noisebench_LIBRARY_DIR noisebench_EXECUTABLE noisebench_PLUGIN_DIR)'
+  echo '  string(FIND "${${v}}" "${EXPECTED_PREFIX}/" at)'
+  echo '  if(NOT at EQUAL 0)'
+  echo '    message(FATAL_ERROR "${v} is ${${v}}, not under the install prefix ${EXPECTED_PREFIX}")'
+  echo '  endif()'
+  echo 'endforeach()'
+  echo 'if(NOT EXISTS "${noisebench_EXECUTABLE}" OR NOT IS_DIRECTORY "${noisebench_PLUGIN_DIR}")'
+  echo '  message(FATAL_ERROR "noisebench_EXECUTABLE or noisebench_PLUGIN_DIR does not exist")'
+  echo 'endif()'
 } >"$headers/CMakeLists.txt"
 (cd "$prefix/include" && find noisebench -name '*.hpp' | sort | sed 's/.*/#include <&>/') >"$headers/all.cpp"
 grep -q 'noisebench/plugin/entry.hpp' "$headers/all.cpp" || fail "the install has no include/noisebench/plugin/entry.hpp"
-"$cmake" -S "$headers" -B "$headers/build" "${gen_args[@]}" -DCMAKE_PREFIX_PATH="$prefix" \
+"$cmake" -S "$headers" -B "$headers/build" "${gen_args[@]}" -DCMAKE_PREFIX_PATH="$prefix" -DEXPECTED_PREFIX="$prefix" \
   >"$tmp/headers.log" 2>&1 && "$cmake" --build "$headers/build" >>"$tmp/headers.log" 2>&1 ||
   { cat "$tmp/headers.log" >&2; fail "the installed SDK headers do not compile on their own"; }
 

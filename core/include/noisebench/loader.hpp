@@ -73,12 +73,18 @@ class Registry {
   /// is an error (PluginLoadError / AbiMismatchError naming the file).
   void load_search_path(const std::vector<std::filesystem::path>& extra);
 
-  /// Loads every *.so in one directory (sorted by name).
+  /// Loads every *.so in one directory (sorted by name). A library without
+  /// the entry symbol is not a plugin (a helper library a plugin links to,
+  /// built next to it) and is passed over.
   void load_directory(const std::filesystem::path& dir);
 
-  /// Loads one library. Throws PluginLoadError (no such file, not a plugin,
-  /// descriptor error, duplicate name) or AbiMismatchError.
-  void load_library(const std::filesystem::path& file);
+  /// Loads one library, resolving all its symbols at once (so that a plugin
+  /// built against another SDK or C++ ABI is refused here, not when a symbol
+  /// is first used). Throws PluginLoadError (no such file, not loadable, not
+  /// a plugin, descriptor error, duplicate name) or AbiMismatchError. With
+  /// `skip_non_plugin`, a library that loads but has no entry symbol is
+  /// passed over instead.
+  void load_library(const std::filesystem::path& file, bool skip_non_plugin = false);
 
   /// The component of that name, or null.
   const ComponentInfo* find(std::string_view name) const noexcept;

@@ -464,8 +464,18 @@ class SwarmRun {
     // Positions from the init stream, the rest from the algorithm stream.
     initialise(x_, v_, init_, bounds_, s_, ctx_.init, ctx_.algorithm);
     const EvalResult first = initial_iteration();
-    if (first.evaluated == 0)
-      return finish(0, first.status == EvalStatus::failed ? "evaluation failed" : "budget exhausted");
+    if (first.evaluated == 0 && first.status == EvalStatus::failed) return finish(0, "evaluation failed");
+    // No budget at all: nothing was asked, nothing is claimed (the box's centre).
+    if (first.evaluated == 0 && objective_.used() == 0) return finish(0, "budget exhausted");
+    if (first.evaluated == 0) {
+      // Evaluations were spent, yet not one particle has all its samples:
+      // any recommendation would be a point never evaluated, scored as if
+      // the swarm had found it.
+      throw EvaluationError(
+          fmt::format("the budget ended before any particle had all its {} samples ({} evaluations "
+                      "used): raise the budget or lower samples",
+                      s_.samples, objective_.used()));
+    }
     if (!first.ok()) {
       // Partial swarm: the unevaluated particles have no personal best to report.
       const Eigen::Index m0 = first.evaluated;

@@ -20,6 +20,56 @@ namespace fs = std::filesystem;
 
 namespace noisebench::cli {
 
+namespace {
+
+/// Where the recording goes: -o, or RESULTS/trajectories/cCCCC_rRRRR.trajectory.json.
+/// Inside the results directory only its trajectories/ folder may be
+/// written (the store's own files are never replaced), and never through
+/// a symbolic link.
+fs::path output_path(const ReplayOptions& o, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path trajectories = dir / "trajectories";
+  fs::path out =
+      o.out.empty() ? trajectories / fmt::format("c{:04d}_r{:04d}.trajectory.json", o.cell, o.run) : fs::path(o.out);
+  if (o.out.empty()) {
+    refuse_symlinks(dir, trajectories);
+    fs::create_directories(trajectories);
+  }
+  if (fs::is_directory(out, ec) && !fs::is_symlink(out, ec)) {
+    throw ConfigError(fmt::format("replay: -o must name a file, got the directory '{}'", out.string()));
+  }
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw ConfigError(fmt::format("replay: -o must be in an existing directory, got '{}' (no directory '{}')",
+                                  out.string(), parent.string()));
+  }
+  // Compare real locations: the results directory and the output's folder.
+  const fs::path real_dir = fs::weakly_canonical(dir, ec);
+  const fs::path real_parent = fs::weakly_canonical(parent, ec);
+  const auto inside = [](const fs::path& p, const fs::path& root) {
+    const auto rel = p.lexically_relative(root);
+    return !rel.empty() && *rel.begin() != "..";
+  };
+  // And the paths as written, so that a link inside the store is seen as one.
+  const fs::path abs_dir = fs::absolute(dir).lexically_normal();
+  const fs::path abs_out = fs::absolute(out).lexically_normal();
+  if (inside(abs_out.parent_path(), abs_dir) || inside(real_parent, real_dir)) {
+    if (inside(abs_out.parent_path(), abs_dir)) refuse_symlinks(abs_dir, abs_out);
+    if (!inside(abs_out.parent_path(), abs_dir / "trajectories") || !inside(real_parent, real_dir / "trajectories")) {
+      throw ConfigError(fmt::format(
+          "replay: -o inside the results directory must be under its trajectories/ folder (the store's own files "
+          "are not replaced), got '{}'",
+          out.string()));
+    }
+  }
+  if (fs::is_symlink(out, ec)) {
+    throw ConfigError(fmt::format("replay: -o must not be a symbolic link, got '{}'", out.string()));
+  }
+  return out;
+}
+
+}  // namespace
+
 int replay_command(const ReplayOptions& o, const Globals& g) {
   const fs::path dir(o.results);
   const auto doc = ResultsStore::read_cells(dir);
@@ -44,13 +94,30 @@ int replay_command(const ReplayOptions& o, const Globals& g) {
   if (static_cast<int>(x.size()) != info.dimension) {
     throw ConfigError(fmt::format("replay: the point must have {} values, got {}", info.dimension, x.size()));
   }
-  fs::path out = o.out;
-  if (out.empty()) {
-    out = dir / "trajectories" / fmt::format("c{:04d}_r{:04d}.trajectory.json", o.cell, o.run);
-    fs::create_directories(out.parent_path());
+  const fs::path out = output_path(o, dir);
+  // The problem writes a temporary file, renamed over `out` when it is
+  // whole: an existing file is replaced, never written through a link, and
+  // a failed recording leaves it as it was.
+  const fs::path tmp = out.string() + ".tmp";
+  std::error_code ec;
+  if (fs::is_symlink(tmp, ec)) {
+    throw ConfigError(fmt::format("replay: {} is a symbolic link; remove it first", tmp.string()));
   }
+  fs::remove(tmp, ec);
   Rng rng(o.seed);
-  p->record(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())), rng, out.string());
+  try {
+    p->record(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())), rng, tmp.string());
+  } catch (const std::exception& e) {
+    fs::remove(tmp, ec);
+    // The problem refused (it cannot record, the point is not valid for it,
+    // the file cannot be written): the command's input is at fault.
+    throw ConfigError(fmt::format("replay: cell {} run {}: {}", o.cell, o.run, e.what()));
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw ConfigError(fmt::format("replay: cannot write {}: {}", out.string(), ec.message()));
+  }
   if (!g.quiet) std::cout << fmt::format("wrote {}\n", out.string());
   return kExitOk;
 }

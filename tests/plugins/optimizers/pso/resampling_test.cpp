@@ -108,6 +108,14 @@ TEST(PsoEr, BudgetNeverExceededAndFullySpent) {
   for (int k : {1, 2, 3, 5}) {
     for (bool re : {false, true}) {
       for (std::int64_t budget : {0, 1, 4, 19, 20, 59, 60, 61, 99, 100, 101, 399, 1001}) {
+        const std::int64_t complete = std::min<std::int64_t>(20, budget / k);
+        if (complete == 0 && budget > 0) {
+          // Evaluations spent and no particle complete: the run fails rather
+          // than recommend a point it never evaluated.
+          EXPECT_THROW(run("pso_er", {{"samples", k}, {"reevaluate", re}}, budget), noisebench::EvaluationError)
+              << "k " << k << " budget " << budget;
+          continue;
+        }
         const auto out = run("pso_er", {{"samples", k}, {"reevaluate", re}}, budget);
         EXPECT_EQ(out.used, budget) << "k " << k << " reevaluate " << re << " budget " << budget;
         std::int64_t total = 0;
@@ -115,7 +123,6 @@ TEST(PsoEr, BudgetNeverExceededAndFullySpent) {
         EXPECT_EQ(total, budget);
         for (const auto& r : out.reports) EXPECT_LE(r.evaluations, budget);
         // Only particles with all k samples hold personal bests.
-        const std::int64_t complete = std::min<std::int64_t>(20, budget / k);
         EXPECT_EQ(out.result.population.cols(), complete) << "k " << k << " budget " << budget;
         if (complete > 0) {
           EXPECT_TRUE(out.result.population_believed.allFinite());
