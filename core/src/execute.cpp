@@ -59,6 +59,23 @@ class TraceObserver final : public Observer {
   std::int64_t iterations_ = 0;
 };
 
+/// The optimizer's recommendation must be a point of the problem: the
+/// right size and finite (a NaN would otherwise be blamed on the problem
+/// that assesses it).
+void check_recommendation(const Eigen::VectorXd& x, const ProblemInfo& info, const std::string& optimizer) {
+  if (x.size() != info.dimension) {
+    throw EvaluationError(
+        fmt::format("optimizer '{}' returned a recommendation of size {}, the problem has dimension {}", optimizer,
+                    x.size(), info.dimension));
+  }
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) {
+      throw EvaluationError(
+          fmt::format("optimizer '{}' returned a recommendation whose coordinate {} is {}", optimizer, i, x[i]));
+    }
+  }
+}
+
 }  // namespace
 
 RunRecord start_record(const Matrix& matrix, const Cell& cell, int run) {
@@ -122,6 +139,7 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     }
     if (!trace.error().empty()) throw EvaluationError("noise-free value of a recommendation: " + trace.error());
 
+    check_recommendation(result.recommendation, info, cell.optimizer.label);
     rec.believed = result.believed;
     if (result.population_believed.size() > 0) rec.population_mean = result.population_believed.mean();
     const AssessmentResult a = assess(*problem, info, result, matrix.assessment, assessment_rng);

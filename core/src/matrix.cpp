@@ -56,6 +56,87 @@ std::string line_column(const std::string& text, std::size_t offset) {
   return fmt::format("line {}, column {}", line, column);
 }
 
+/// RFC 6901: '~' and '/' in a key are written "~0" and "~1" in a pointer.
+std::string pointer_token(const std::string& key) {
+  std::string out;
+  for (const char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+/// Follows the parser through the document to refuse a key given twice in
+/// one object: JSON parsers keep one of the two values (nlohmann the last),
+/// so a matrix with "runs" twice would silently run what its author did not
+/// read. Knows where it is, to name the duplicate with its JSON pointer.
+class DuplicateKeys {
+ public:
+  explicit DuplicateKeys(const std::string& subject) : subject_(subject) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        element();
+        frames_.push_back({true, {}, {}, 0});
+        break;
+      case json::parse_event_t::array_start:
+        element();
+        frames_.push_back({false, {}, {}, 0});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        Frame& f = frames_.back();
+        if (!f.keys.insert(key).second) {
+          throw ConfigError(fmt::format("{}: key '{}' must appear once in an object, got it twice (at {}/{})", subject_,
+                                        key, pointer_to_top(), pointer_token(key)));
+        }
+        f.key = key;
+        break;
+      }
+      case json::parse_event_t::value:
+        element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;    // the member being read (objects)
+    std::size_t count;  // elements begun so far (arrays)
+  };
+
+  // A value or container begins: one more element of an enclosing array.
+  void element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+
+  // The pointer of the innermost open container.
+  std::string pointer_to_top() const {
+    std::string out;
+    for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      out += "/" + (f.object ? pointer_token(f.key) : std::to_string(f.count - 1));
+    }
+    return out;
+  }
+
+  const std::string& subject_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 json parse_json_text(const std::string& text, const std::string& subject, std::size_t max_depth) {
@@ -64,7 +145,7 @@ json parse_json_text(const std::string& text, const std::string& subject, std::s
                                   line_column(text, at)));
   }
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeys(subject));
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);

@@ -288,7 +288,15 @@ json Schema::resolve(const json& given, const std::string& subject, const std::s
     if (p.required) {
       throw ParameterError(subject + ": " + p.name + " is required (" + p.doc + ")" + where(pointer, file));
     }
-    if (!p.default_value.is_null()) out[p.name] = p.default_value;
+    if (p.default_value.is_null()) continue;
+    // A default outside its own rule is the component's fault; it would
+    // reach the constructor unchecked.
+    if (!valid(p, p.default_value)) {
+      throw ParameterError(subject + ": the default of " + p.name + ", " + show_value(p.default_value) +
+                           ", breaks its own rule (must " + p.rule() + "): a fault of the component; give " + p.name +
+                           " in the matrix" + where(pointer, file));
+    }
+    out[p.name] = p.default_value;
   }
   return out;
 }
@@ -304,6 +312,9 @@ json Schema::check(const std::string& name, const json& value, const std::string
   if (!valid(*p, value)) {
     std::string hint;
     if (p->type == ParamType::choice && value.is_string()) hint = did_you_mean(value.get<std::string>(), p->choices);
+    if (p->type == ParamType::aggregate && value.is_string()) {
+      hint = did_you_mean(value.get<std::string>(), {"worst", "best", "mean", "median"});
+    }
     throw ParameterError(subject + ": " + p->name + " must " + p->rule() + ", got " + show_value(value) + hint +
                          where(at, file));
   }

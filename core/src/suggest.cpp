@@ -21,12 +21,27 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string closest(std::string_view name, const std::vector<std::string>& candidates) {
+  // Nothing is close to nothing; case does not count ("PSO" is 'pso').
+  if (name.empty()) return {};
+  const std::string key = lower(name);
   const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
   std::string best;
   std::size_t best_distance = limit + 1;
   for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(name, c);
+    const std::size_t d = edit_distance(key, lower(c));
     if (d < best_distance) {
       best_distance = d;
       best = c;

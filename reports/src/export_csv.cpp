@@ -2,6 +2,7 @@
 #include "text.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/suggest.hpp>
 #include <noisebench/reports/export.hpp>
 
 #include <fmt/format.h>
@@ -30,7 +31,8 @@ std::string number_or_empty(double v) { return std::isfinite(v) ? detail::full(v
 ExportFormat parse_export_format(const std::string& s) {
   if (s == "csv") return ExportFormat::csv;
   if (s == "iohprofiler") return ExportFormat::iohprofiler;
-  throw ConfigError(fmt::format("--format: must be csv or iohprofiler, got {}", s));
+  throw ConfigError(
+      fmt::format("--format: must be csv or iohprofiler, got {}{}", s, did_you_mean(s, {"csv", "iohprofiler"})));
 }
 
 std::vector<fs::path> export_results(const ResultsData& data, ExportFormat format, const fs::path& out) {

@@ -2,6 +2,7 @@
 #include "text.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/suggest.hpp>
 #include <noisebench/reports/summary.hpp>
 #include <noisebench/reports/tables.hpp>
 
@@ -81,7 +82,8 @@ RowAxis parse_row_axis(const std::string& s) {
   if (s == "auto") return RowAxis::automatic;
   if (s == "noise") return RowAxis::noise;
   if (s == "problem") return RowAxis::problem;
-  throw ConfigError(fmt::format("--rows: must be one of auto, noise, problem, got {}", s));
+  throw ConfigError(fmt::format("--rows: must be one of auto, noise, problem, got {}{}", s,
+                                did_you_mean(s, {"auto", "noise", "problem"})));
 }
 
 std::vector<ComparisonTable> build_tables(const ResultsData& data, RowAxis axis, double alpha) {

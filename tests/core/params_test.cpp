@@ -85,3 +85,19 @@ TEST(Params, RequiredParameters) {
   s.add(Param::string("algorithm", "", "which").mandatory());
   EXPECT_THROW(s.resolve(json::object(), "nlopt", "", ""), ParameterError);
 }
+
+TEST(Params, ADefaultThatBreaksItsOwnRuleIsRefusedWhenResolved) {
+  // A given value overrides it; left to the default, the component's fault
+  // is reported instead of reaching its constructor.
+  Schema s;
+  s.add(Param::number("width", -1.0, "a default outside its own range").at_least(0.0));
+  EXPECT_EQ(s.resolve(json{{"width", 2.0}}, "bad", "", "").at("width"), 2.0);
+  try {
+    s.resolve(json::object(), "bad", "/noise/0/params", "m.json");
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_STREQ(e.what(),
+                 "bad: the default of width, -1.0, breaks its own rule (must be a number >= 0): a fault of the "
+                 "component; give width in the matrix (at /noise/0/params in m.json)");
+  }
+}

@@ -46,6 +46,66 @@ TEST(BadInput, MalformedJsonGivesLineAndColumn) {
                  "unexpected ','; expected '[', '{', or a literal");
 }
 
+TEST(BadInput, AKeyGivenTwiceInOneObject) {
+  // A JSON parser keeps one of the two values: the matrix would run what its
+  // author did not read.
+  expect_refused(R"({"name": "bad", "runs": 2, "budget": {"evaluations": 40}, "runs": 3,
+    "problems": [{"plugin": "sphere"}], "optimizers": [{"plugin": "random_search"}]})",
+                 "FILE: key 'runs' must appear once in an object, got it twice (at /runs)");
+  expect_refused(R"({"name": "bad", "runs": 2, "budget": {"evaluations": 40},
+    "problems": [{"plugin": "sphere"}, {"plugin": "sphere", "params": {"dimension": 2, "dimension": 3}}],
+    "optimizers": [{"plugin": "random_search"}]})",
+                 "FILE: key 'dimension' must appear once in an object, got it twice (at /problems/1/params/dimension)");
+  // The same key in two objects is no duplicate.
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "ok", "runs": 1, "budget": {"evaluations": 10},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 2}}, {"plugin": "rastrigin", "params": {"dimension": 2}}],
+    "optimizers": [{"plugin": "random_search"}]})");
+  EXPECT_EQ(test::noisebench("validate '" + (dir / "m.json").string() + "'").exit_code, 0);
+}
+
+TEST(BadInput, CommandLineNumbersSayTheRuleInOneLine) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", good().dump());
+  const std::string m = "'" + (dir / "m.json").string() + "' --out '" + (dir / "out").string() + "'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run " + m + " --jobs -1", "--jobs: must be a whole number >= 0, got '-1'"},
+      {"run " + m + " --jobs abc", "--jobs: must be a whole number >= 0, got 'abc'"},
+      {"run " + m + " --max-cells 0", "--max-cells: must be a whole number >= 1, got '0'"},
+      {"run " + m + " --max-runs 1.5", "--max-runs: must be a whole number >= 1, got '1.5'"},
+      {"report '" + dir.path().string() + "' --alpha nan", "--alpha: must be a number in [0, 1], got 'nan'"},
+      {"report '" + dir.path().string() + "' --alpha 2", "--alpha: must be a number in [0, 1], got '2'"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = test::noisebench(command);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_EQ(r.out, "noisebench: error: " + message + " (see noisebench --help)\n") << command;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(BadInput, MisspelledChoicesOfCommandsAndAggregatesAreSuggested) {
+  json d = good();
+  d["optimizers"][0] = json::parse(R"({"plugin": "pso_avg", "params": {"aggregate": "meen"}})");
+  expect_refused(d.dump(),
+                 "pso_avg: aggregate must be one of worst, best, mean, median or {\"power\": s}, got \"meen\"; "
+                 "did you mean 'mean'? (at /optimizers/0/params/aggregate in FILE)");
+  test::TempDir dir;
+  const std::string store = "'" + dir.path().string() + "'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"report " + store + " --rows nosie",
+       "--rows: must be one of auto, noise, problem, got nosie; did you mean 'noise'?"},
+      {"export " + store + " -f cvs", "--format: must be csv or iohprofiler, got cvs; did you mean 'csv'?"},
+      {"describe PSO", "describe: unknown component 'PSO'; did you mean 'pso'?"},
+      {"describe ''", "describe: unknown component ''"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = test::noisebench(command);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_EQ(r.out, "noisebench: error: " + message + "\n") << command;
+  }
+}
+
 TEST(BadInput, WrongType) {
   json d = good();
   d["runs"] = "2";

@@ -3,6 +3,8 @@
 
 #include "test_support.hpp"
 
+#include <sstream>
+
 using namespace noisebench;
 using nlohmann::json;
 
@@ -16,7 +18,13 @@ const char* kMatrix = R"({
   "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 10}}]
 })";
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::string q(const std::filesystem::path& p) {
+  // Appended, not "'" + s + "'": GCC 12 warns falsely (-Wrestrict) on that form.
+  std::string out(1, '\'');
+  out += p.string();
+  out += '\'';
+  return out;
+}
 
 }  // namespace
 
@@ -102,9 +110,14 @@ TEST(Run, ARunWhoseOptimizerThrowsKeepsItsEvaluationsAndTrace) {
     ASSERT_NE(j.at("trace").get<std::string>(), "") << j.dump();
     // The trace's last row comes before the throw: at most the evaluations recorded.
     const std::string csv = test::read_file(dir / "out" / j.at("trace").get<std::string>());
-    const std::size_t last = csv.rfind('\n', csv.size() - 2) + 1;
-    const std::string row = csv.substr(last);
-    const std::string evals = row.substr(row.find(',') + 1, row.find(',', row.find(',') + 1) - row.find(',') - 1);
+    std::istringstream lines(csv);
+    std::string row, last;
+    while (std::getline(lines, row)) last = row;
+    // iteration,evaluations,...: the second field.
+    std::istringstream fields(last);
+    std::string iteration, evals;
+    std::getline(fields, iteration, ',');
+    std::getline(fields, evals, ',');
     EXPECT_GT(std::stoll(evals), 0) << csv;
     EXPECT_LE(std::stoll(evals), j.at("evaluations").get<long long>()) << csv;
   }
@@ -127,6 +140,23 @@ TEST(Run, AResamplingSwarmWhoseBudgetCannotCompleteOneParticleFails) {
             "evaluations used): raise the budget or lower samples");
   EXPECT_EQ(runs[0].at("evaluations"), 100);
   EXPECT_TRUE(runs[0].at("value").is_null());
+}
+
+TEST(Run, ARecommendationThatIsNotAPointFailsTheRunAndNamesTheOptimizer) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "bad", "runs": 1, "budget": {"evaluations": 10},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 3}}],
+    "optimizers": [{"label": "nan", "plugin": "fixture_bad_recommendation", "params": {"mode": "nan"}},
+                   {"label": "short", "plugin": "fixture_bad_recommendation", "params": {"mode": "short"}}]})");
+  const auto r = test::noisebench("--plugin-dir '" NOISEBENCH_TEST_FIXTURE_DIR "/bad_recommendation' run " +
+                                  q(dir / "m.json") + " --out " + q(dir / "out") + " -q");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const auto runs = test::runs_without_timing(dir / "out");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].at("status"), "failed");
+  EXPECT_EQ(runs[0].at("error"), "optimizer 'nan' returned a recommendation whose coordinate 0 is nan");
+  EXPECT_EQ(runs[1].at("error"), "optimizer 'short' returned a recommendation of size 2, the problem has dimension 3");
+  for (const auto& j : runs) EXPECT_EQ(j.at("evaluations"), 1) << j.dump();
 }
 
 TEST(Run, FailingRunsAreRecordedAndTheMatrixGoesOn) {

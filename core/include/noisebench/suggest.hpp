@@ -12,7 +12,8 @@ namespace noisebench {
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
 /// The closest candidate to `name` if it is close enough to be a plausible
-/// typo (distance <= max(2, |name| / 3)), else empty.
+/// typo (distance <= max(2, |name| / 3), letter case ignored), else empty;
+/// empty for an empty name.
 std::string closest(std::string_view name, const std::vector<std::string>& candidates);
 
 /// "; did you mean 'x'?" or "" when nothing is close.
