@@ -672,7 +672,8 @@ AssessmentSpec parse_assessment(const Ctx& ctx, const json& doc) {
 }
 
 /// "report": options of `noisebench report` (targets, budgets; docs/reports.md).
-/// Only its shape is checked here; the report reads and checks its values.
+/// Only its shape is checked here; the report library checks its values
+/// (the runner asks it to when it loads a matrix: runner/src/commands/commands.hpp).
 void check_report_shape(const Ctx& ctx, const json& doc) {
   if (!doc.contains("report")) return;
   const json& r = doc.at("report");

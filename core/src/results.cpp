@@ -566,10 +566,10 @@ std::string ResultsStore::describe_bad(const fs::path& file, const StoreContents
 
 namespace {
 
-/// Clears the trace of each record whose trace file is missing or damaged; the
-/// number of them and a line naming the first. The files are checked on all
-/// cores (up to 8); what is found does not depend on how many.
-std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
+/// What is wrong with each record's trace file (nullopt: sound, or no
+/// trace). The files are checked on all cores (up to 8); what is found does
+/// not depend on how many.
+std::vector<std::optional<std::string>> damaged_traces(const fs::path& dir, const std::vector<RunRecord>& runs) {
   std::vector<std::optional<std::string>> problems(runs.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors;  // out of memory in a reader, thrown after the join
@@ -580,8 +580,12 @@ std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std
         if (runs[k].trace.empty()) continue;
         const fs::path file = ResultsStore::trace_path(dir, runs[k]);
         std::error_code ec;
-        if (fs::is_symlink(file, ec) || !fs::is_regular_file(file, ec))
+        if (fs::is_symlink(file, ec))
+          problems[k] = "a symbolic link, not a trace";
+        else if (!fs::exists(file, ec))
           problems[k] = "missing";
+        else if (!fs::is_regular_file(file, ec))
+          problems[k] = "not a regular file";
         else
           problems[k] = ResultsStore::check_trace(read_file(file));
       }
@@ -599,6 +603,13 @@ std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std
     for (auto& t : pool) t.join();
   }
   if (!errors.empty()) std::rethrow_exception(errors.front());
+  return problems;
+}
+
+/// Clears the trace of each record whose trace file is missing or damaged; the
+/// number of them and a line naming the first.
+std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
+  const auto problems = damaged_traces(dir, runs);
   std::size_t damaged = 0;
   std::string first;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -862,6 +873,33 @@ void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
   }
 }
 
+/// Resume: a record whose trace is missing or damaged counts as not done.
+/// Its line joins the bad ones (moved aside) and the run is run again, so
+/// that the store reads whole afterwards.
+void refuse_damaged_traces(const fs::path& dir, StoreText& t) {
+  StoreContents& c = t.contents;
+  const auto problems = damaged_traces(dir, c.runs);
+  std::map<std::size_t, std::string> why;  // line -> reason
+  std::vector<RunRecord> runs;
+  std::vector<std::size_t> lines;
+  for (std::size_t k = 0; k < c.runs.size(); ++k) {
+    if (problems[k]) {
+      why[c.run_lines[k]] = fmt::format("the trace {} of cell {} run {} is {}", c.runs[k].trace, c.runs[k].cell,
+                                        c.runs[k].run, *problems[k]);
+    } else {
+      runs.push_back(std::move(c.runs[k]));
+      lines.push_back(c.run_lines[k]);
+    }
+  }
+  if (why.empty()) return;
+  c.runs = std::move(runs);
+  c.run_lines = std::move(lines);
+  for_each_line(t.text, [&](std::size_t number, std::string_view line) {
+    if (const auto it = why.find(number); it != why.end()) c.bad.push_back({number, it->second, std::string(line)});
+  });
+  std::sort(c.bad.begin(), c.bad.end(), [](const BadLine& a, const BadLine& b) { return a.line < b.line; });
+}
+
 /// Resume: moves the lines of `t` that are not valid records to
 /// runs.rejected.jsonl and keeps the others; a notice saying so, or "".
 std::string move_bad_lines(const fs::path& dir, const StoreText& t) {
@@ -923,7 +961,8 @@ ResultsStore::ResultsStore(const fs::path& dir, const Matrix& matrix, bool resum
   if (present) {
     check_stored_matrix(dir, matrix);
     if (fs::exists(runs)) {
-      const StoreText t = read_text(dir, StoreLayout::of(matrix));
+      StoreText t = read_text(dir, StoreLayout::of(matrix));
+      refuse_damaged_traces(dir, t);
       for (const auto& r : t.contents.runs) done_.emplace(r.cell, r.run);
       if (std::string notice = move_bad_lines(dir, t); !notice.empty()) notices_.push_back(std::move(notice));
     }

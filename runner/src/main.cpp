@@ -77,6 +77,13 @@ CLI::Validator number_in(double lo, double hi) {
           fmt::format("NUMBER in [{}, {}]", lo, hi)};
 }
 
+/// A path option given with an empty value ("--out ''") names nothing: it
+/// must not fall back to the default as if it had not been given.
+CLI::Validator non_empty_path() {
+  return {[](const std::string& s) -> std::string { return s.empty() ? "must name a path, got ''" : std::string(); },
+          "PATH"};
+}
+
 /// Adds --max-cells and --max-runs to a command that reads a matrix.
 void add_limit_options(CLI::App& cmd, MatrixLimits& limits) {
   cmd.add_option("--max-cells", limits.max_cells,
@@ -95,7 +102,7 @@ void add_run(CLI::App& app, Parsed& p) {
                        : "run a matrix and write its results";
   auto* cmd = app.add_subcommand("run", description);
   cmd->add_option("matrix", o.matrix, "matrix file (JSON)")->required();
-  cmd->add_option("-o,--out", o.out, "results directory (default: results/<matrix name>)");
+  cmd->add_option("-o,--out", o.out, "results directory (default: results/<matrix name>)")->check(non_empty_path());
   cmd->add_flag("--resume", o.resume, "continue a results directory: run exactly the missing runs");
   cmd->add_option("-j,--jobs", o.jobs,
                   "parallel runs (default: all cores; under MPI, per rank: the cores shared "
@@ -114,7 +121,9 @@ void add_merge(CLI::App& app, Parsed& p) {
   MergeOptions& o = p.merge;
   auto* cmd = app.add_subcommand("merge", "merge results directories of one matrix (such as shards) into one");
   cmd->add_option("dirs", o.inputs, "results directories to merge")->required();
-  cmd->add_option("-o,--out", o.out, "the merged results directory (must not hold results)")->required();
+  cmd->add_option("-o,--out", o.out, "the merged results directory (must not hold results)")
+      ->required()
+      ->check(non_empty_path());
   cmd->add_flag("--skip-bad", o.skip_bad, "merge stores with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&p] { p.exit_code = merge_command(p.merge, p.g); });
 }
@@ -157,7 +166,7 @@ void add_report(CLI::App& app, Parsed& p) {
   auto* cmd =
       app.add_subcommand("report", "write the report (HTML, Markdown, LaTeX, CSV, figures) of a results directory");
   cmd->add_option("results", o.results, "results directory written by noisebench run")->required();
-  cmd->add_option("-o,--out", o.out, "report directory (default: RESULTS/report)");
+  cmd->add_option("-o,--out", o.out, "report directory (default: RESULTS/report)")->check(non_empty_path());
   cmd->add_option("--rows", o.rows, "table rows: auto, noise or problem (default: auto)");
   cmd->add_option("--alpha", o.alpha, "significance level of the rank-sum marker (default: 0.05)")
       ->check(number_in(0.0, 1.0));
@@ -184,7 +193,7 @@ void add_export(CLI::App& app, Parsed& p) {
   auto* cmd = app.add_subcommand("export", "export a results directory as CSV or for IOHanalyzer");
   cmd->add_option("results", o.results, "results directory written by noisebench run")->required();
   cmd->add_option("-f,--format", o.format, "csv or iohprofiler (default: csv)");
-  cmd->add_option("-o,--out", o.out, "output directory (default: RESULTS/export-FORMAT)");
+  cmd->add_option("-o,--out", o.out, "output directory (default: RESULTS/export-FORMAT)")->check(non_empty_path());
   cmd->add_flag("--skip-bad", o.skip_bad, "export a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&p] { p.exit_code = export_command(p.export_, p.g); });
 }
@@ -193,7 +202,7 @@ void add_bench(CLI::App& app, Parsed& p) {
   BenchOptions& o = p.bench;
   auto* cmd = app.add_subcommand("bench", "time every component a matrix uses with Google Benchmark");
   cmd->add_option("matrix", o.matrix, "matrix file (JSON)")->required();
-  cmd->add_option("--out", o.out, "also write Google Benchmark JSON to this file");
+  cmd->add_option("--out", o.out, "also write Google Benchmark JSON to this file")->check(non_empty_path());
   cmd->add_option("--batch", o.batches, "batch sizes for the problem benchmarks (default 1 20)");
   // Unknown arguments belong to Google Benchmark: keep them here instead of
   // passing them up to the main command, which would refuse them.
@@ -216,7 +225,8 @@ void add_replay(CLI::App& app, Parsed& p) {
   cmd->add_option("--run", o.run, "run index")->required()->check(whole_at_least(0));
   cmd->add_option("--x", o.x, "replay this point instead of the run's recommendation")->delimiter(',');
   cmd->add_option("--seed", o.seed, "seed of the replayed evaluation (default 0)")->check(whole_at_least(0));
-  cmd->add_option("-o,--out", o.out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)");
+  cmd->add_option("-o,--out", o.out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)")
+      ->check(non_empty_path());
   cmd->add_flag("--skip-bad", o.skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&p] { p.exit_code = replay_command(p.replay, p.g); });
 }

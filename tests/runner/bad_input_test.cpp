@@ -75,6 +75,8 @@ TEST(BadInput, CommandLineNumbersSayTheRuleInOneLine) {
       {"run " + m + " --max-runs 1.5", "--max-runs: must be a whole number >= 1, got '1.5'"},
       {"report '" + dir.path().string() + "' --alpha nan", "--alpha: must be a number in [0, 1], got 'nan'"},
       {"report '" + dir.path().string() + "' --alpha 2", "--alpha: must be a number in [0, 1], got '2'"},
+      {"run '" + (dir / "m.json").string() + "' --out ''", "--out: must name a path, got ''"},
+      {"report '" + dir.path().string() + "' -o ''", "--out: must name a path, got ''"},
   };
   for (const auto& [command, message] : cases) {
     const auto r = test::noisebench(command);
@@ -104,6 +106,22 @@ TEST(BadInput, MisspelledChoicesOfCommandsAndAggregatesAreSuggested) {
     EXPECT_EQ(r.exit_code, 2) << command;
     EXPECT_EQ(r.out, "noisebench: error: " + message + "\n") << command;
   }
+}
+
+TEST(BadInput, TheReportSectionIsCheckedBeforeAnyRun) {
+  // Its values are the report's to read, but a bad one is refused when the
+  // matrix is, not after the last run.
+  json d = good();
+  d["report"] = json::parse(R"({"budgets": [-1, "x"]})");
+  expect_refused(d.dump(), "FILE: report/budgets must hold positive integers, got -1");
+  d["report"] = json::parse(R"({"targets": {"per_decade": 0}})");
+  test::TempDir dir;
+  test::write_file(dir / "m.json", d.dump());
+  const auto r = test::noisebench("validate '" + (dir / "m.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out.rfind("noisebench: error: " + (dir / "m.json").string() + ": report: targets per decade must ", 0),
+            0u)
+      << r.out;
 }
 
 TEST(BadInput, WrongType) {

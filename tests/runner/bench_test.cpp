@@ -68,3 +68,23 @@ TEST(Bench, UnknownFlagsAreRefused) {
   const auto r = test::noisebench("bench '" + (dir / "m.json").string() + "' --benchmark_nonsense=1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
 }
+
+TEST(Bench, AFilterThatMatchesNothingOrAnOutputInNoDirectoryIsAnError) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "b", "runs": 1, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "sphere"}], "optimizers": [{"plugin": "random_search"}]})");
+  const std::string m = "bench '" + (dir / "m.json").string() + "'";
+  for (const char* filter : {"--benchmark_filter=[", "--benchmark_filter=no_such_benchmark"}) {
+    const auto r = test::noisebench(m + " '" + filter + "'");
+    EXPECT_EQ(r.exit_code, 2) << filter << "\n" << r.out;
+    EXPECT_NE(r.out.find("noisebench: error: bench: no benchmark ran: --benchmark_filter matched none (or is not a "
+                         "valid regular expression)\n"),
+              std::string::npos)
+        << r.out;
+  }
+  const std::string out = (dir / "no" / "t.json").string();
+  const auto r = test::noisebench(m + " --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: bench: --out must be in an existing directory, got '" + out +
+                       "' (no directory '" + (dir / "no").string() + "')\n");
+}

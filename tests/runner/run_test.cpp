@@ -159,6 +159,28 @@ TEST(Run, ARecommendationThatIsNotAPointFailsTheRunAndNamesTheOptimizer) {
   for (const auto& j : runs) EXPECT_EQ(j.at("evaluations"), 1) << j.dump();
 }
 
+TEST(Run, ResumeRunsAgainTheRunsWhoseTraceIsMissingOrDamaged) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", kMatrix);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "full") + " -q").exit_code, 0);
+  ASSERT_EQ(test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "part") + " -q").exit_code, 0);
+  // One trace deleted, one cut short mid-line: the store no longer reads whole.
+  const auto traces = dir / "part" / "traces";
+  std::filesystem::remove(traces / "c0001_r0002.csv");
+  const std::string cut = test::read_file(traces / "c0003_r0000.csv");
+  test::write_file(traces / "c0003_r0000.csv", cut.substr(0, cut.size() / 2 + 3));
+  EXPECT_NE(test::noisebench("report " + q(dir / "part") + " --no-figures").exit_code, 0);
+  const auto r = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "part") + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("resume: moved 2 lines of"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the trace traces/c0001_r0002.csv of cell 1 run 2 is missing"), std::string::npos) << r.out;
+  // Both runs again, the same as in the store that was never damaged.
+  EXPECT_EQ(test::runs_without_timing(dir / "part"), test::runs_without_timing(dir / "full"));
+  EXPECT_EQ(test::read_file(traces / "c0001_r0002.csv"), test::read_file(dir / "full" / "traces" / "c0001_r0002.csv"));
+  EXPECT_EQ(test::read_file(traces / "c0003_r0000.csv"), test::read_file(dir / "full" / "traces" / "c0003_r0000.csv"));
+  EXPECT_EQ(test::noisebench("report " + q(dir / "part") + " --no-figures").exit_code, 0);
+}
+
 TEST(Run, FailingRunsAreRecordedAndTheMatrixGoesOn) {
   test::TempDir dir;
   test::write_file(dir / "m.json", R"({

@@ -25,6 +25,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <set>
@@ -260,8 +261,22 @@ void register_all(const Registry& reg, const Matrix& m, const std::vector<Eigen:
 }  // namespace
 
 int bench_command(const BenchOptions& o, const Globals& g) {
+  namespace fs = std::filesystem;
   const auto reg = g.registry();
-  const Matrix m = Matrix::load(o.matrix, *reg);
+  const Matrix m = load_matrix(o.matrix, *reg);
+  if (!o.out.empty()) {
+    // Google Benchmark would print its own message and exit 1 after the runs.
+    const fs::path out(o.out);
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(parent, ec)) {
+      throw ConfigError(fmt::format("bench: --out must be in an existing directory, got '{}' (no directory '{}')",
+                                    o.out, parent.string()));
+    }
+    if (fs::is_directory(out, ec)) {
+      throw ConfigError(fmt::format("bench: --out must name a file, got the directory '{}'", o.out));
+    }
+  }
   std::vector<std::string> args = benchmark_arguments(o, g);
   initialise_benchmark(args);
   for (auto b : o.batches) {
@@ -269,8 +284,12 @@ int bench_command(const BenchOptions& o, const Globals& g) {
   }
   add_context(*reg, m);
   register_all(*reg, m, o.batches);
-  benchmark::RunSpecifiedBenchmarks();
+  const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (ran == 0) {
+    throw ConfigError(
+        "bench: no benchmark ran: --benchmark_filter matched none (or is not a valid regular expression)");
+  }
   return kExitOk;
 }
 

@@ -2,6 +2,7 @@
 #include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/reports/anytime.hpp>
 
 #include <fmt/format.h>
 
@@ -25,6 +26,12 @@ std::unique_ptr<Registry> Globals::registry() const {
   }
   reg->load_search_path(dirs);
   return reg;
+}
+
+Matrix load_matrix(const std::string& file, const Registry& registry, const MatrixLimits& limits) {
+  Matrix m = Matrix::load(file, registry, limits);
+  if (m.source.contains("report")) reports::parse_anytime_options(m.source.at("report"), file, {});
+  return m;
 }
 
 void check_output_dir(const fs::path& dir, const std::string& command) {

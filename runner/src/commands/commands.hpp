@@ -8,6 +8,7 @@
 #pragma once
 
 #include <noisebench/loader.hpp>
+#include <noisebench/matrix.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -31,6 +32,11 @@ struct Globals {
   /// Loads every plugin on the search path (--plugin-dir first).
   std::unique_ptr<Registry> registry() const;
 };
+
+/// Matrix::load, and the values of the matrix's `report` section checked as
+/// `noisebench report` will read them: a bad one is refused before any run,
+/// not after the last.
+Matrix load_matrix(const std::string& file, const Registry& registry, const MatrixLimits& limits = {});
 
 /// Checks an output directory a command writes files into (report, export):
 /// a directory (created if missing), writable, and without symbolic links

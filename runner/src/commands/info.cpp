@@ -93,7 +93,7 @@ int describe_command(const DescribeOptions& o, const Globals& g) {
 
 int validate_command(const ValidateOptions& o, const Globals& g) {
   const auto reg = g.registry();
-  const Matrix m = Matrix::load(o.matrix, *reg, o.limits);
+  const Matrix m = load_matrix(o.matrix, *reg, o.limits);
   std::cout << fmt::format("{}: ok: '{}', {} cells x {} runs = {} runs\n", o.matrix, m.name, m.cells.size(), m.runs,
                            m.run_count());
   for (const auto& c : m.cells) {

@@ -31,7 +31,7 @@ namespace noisebench::cli {
 /// collects them and writes the store, so the store has a single writer.
 int run_single(const RunOptions& o, const Globals& g) {
   const auto reg = g.registry();
-  const Matrix m = Matrix::load(o.matrix, *reg, o.limits);
+  const Matrix m = load_matrix(o.matrix, *reg, o.limits);
   const Shard shard = parse_shard(o.shard);
   json manifest = make_manifest(*reg, g);
   if (!o.shard.empty()) manifest["shard"] = o.shard;

@@ -257,7 +257,7 @@ struct Setup {
 void set_up(Setup& s, const RunOptions& o, const Globals& g, const MpiSession& mpi) {
   try {
     s.reg = g.registry();
-    s.m.emplace(Matrix::load(o.matrix, *s.reg, o.limits));
+    s.m.emplace(load_matrix(o.matrix, *s.reg, o.limits));
     const Shard shard = parse_shard(o.shard);
     if (mpi.rank == 0) {
       auto manifest = make_manifest(*s.reg, g);
