@@ -703,15 +703,38 @@ void check_size(const Ctx& ctx, const Components& c, int runs) {
   }
 }
 
+/// Where a component's own refusal points: at the parameter its message
+/// names, when it has the shape of every noisebench message
+/// ("<component>: <field> must ...") and the entry gives that field under
+/// `params` or `sweep`; else at the entry.
+std::string refusal_pointer(const json& doc, const std::string& entry, const std::string& message) {
+  const auto colon = message.find(": ");
+  if (colon == std::string::npos) return entry;
+  const auto must = message.find(" must ", colon + 2);
+  if (must == std::string::npos) return entry;
+  const std::string field = message.substr(colon + 2, must - colon - 2);
+  if (field.empty() || field.find_first_of(" :'\"") != std::string::npos) return entry;
+  const json::json_pointer at(entry);
+  if (!doc.contains(at)) return entry;
+  const json& e = doc.at(at);
+  for (const char* part : {"params", "sweep"}) {
+    if (e.contains(part) && e.at(part).is_object() && e.at(part).contains(field)) {
+      return entry + "/" + part + "/" + pointer_token(field);
+    }
+  }
+  return entry;
+}
+
 /// Each problem instantiated once (its own checks run); its facts, in order.
-std::vector<ProblemInfo> instantiate_problems(const Ctx& ctx, const Components& c, const Registry& registry,
-                                              const AssessmentSpec& assessment) {
+std::vector<ProblemInfo> instantiate_problems(const Ctx& ctx, const json& doc, const Components& c,
+                                              const Registry& registry, const AssessmentSpec& assessment) {
   std::vector<ProblemInfo> infos;
   for (const auto& p : c.problems) {
     try {
       infos.push_back(registry.create_problem(p.plugin, p.params)->info());
     } catch (const Error& err) {
-      throw ConfigError(fmt::format("{}: {}{}", ctx.file(), err.what(), where(p.pointer, "")));
+      throw ConfigError(
+          fmt::format("{}: {}{}", ctx.file(), err.what(), where(refusal_pointer(doc, p.pointer, err.what()), "")));
     }
     const ProblemInfo& info = infos.back();
     const bool true_mode = assessment.mode == AssessmentSpec::Mode::true_value;
@@ -726,7 +749,8 @@ std::vector<ProblemInfo> instantiate_problems(const Ctx& ctx, const Components& 
 }
 
 /// Each noise layer bound to each problem, each optimizer checked against each problem.
-void check_pairs(const Ctx& ctx, const Components& c, const Registry& registry, const std::vector<ProblemInfo>& infos) {
+void check_pairs(const Ctx& ctx, const json& doc, const Components& c, const Registry& registry,
+                 const std::vector<ProblemInfo>& infos) {
   for (const auto& n : c.noises) {
     for (const auto& layer : n.layers) {
       for (std::size_t i = 0; i < c.problems.size(); ++i) {
@@ -734,7 +758,7 @@ void check_pairs(const Ctx& ctx, const Components& c, const Registry& registry, 
           registry.create_noise(layer.plugin, layer.params)->bind(infos[i]);
         } catch (const Error& err) {
           throw ConfigError(fmt::format("{}: {} (with problem '{}'){}", ctx.file(), err.what(), c.problems[i].label,
-                                        where(layer.pointer, "")));
+                                        where(refusal_pointer(doc, layer.pointer, err.what()), "")));
         }
       }
     }
@@ -744,7 +768,8 @@ void check_pairs(const Ctx& ctx, const Components& c, const Registry& registry, 
     try {
       opt = registry.create_optimizer(o.plugin, o.params);
     } catch (const Error& err) {
-      throw ConfigError(fmt::format("{}: {}{}", ctx.file(), err.what(), where(o.pointer, "")));
+      throw ConfigError(
+          fmt::format("{}: {}{}", ctx.file(), err.what(), where(refusal_pointer(doc, o.pointer, err.what()), "")));
     }
     for (std::size_t i = 0; i < c.problems.size(); ++i) {
       try {
@@ -804,8 +829,8 @@ Matrix Matrix::from_json(const json& doc, const std::string& file, const Registr
   check_report_shape(ctx, doc);
   check_size(ctx, components, m.runs);
   // Instantiate every component once: its own checks run before any evaluation.
-  const std::vector<ProblemInfo> infos = instantiate_problems(ctx, components, registry, m.assessment);
-  check_pairs(ctx, components, registry, infos);
+  const std::vector<ProblemInfo> infos = instantiate_problems(ctx, doc, components, registry, m.assessment);
+  check_pairs(ctx, doc, components, registry, infos);
   m.cells = expand_cells(ctx, components, budget);
   return m;
 }

@@ -158,7 +158,7 @@ void add_check_plugin(CLI::App& app, Parsed& p) {
   cmd->add_option("--params", o.params, "parameters for the checked components, as a JSON object");
   cmd->add_option("--budget", o.budget, "evaluation budget of each optimizer run (default 300)")
       ->check(CLI::Range(static_cast<std::int64_t>(10), static_cast<std::int64_t>(1000000)));
-  cmd->callback([&p] { p.exit_code = check_plugin_command(p.check_plugin); });
+  cmd->callback([&p] { p.exit_code = check_plugin_command(p.check_plugin, p.g.plugin_dirs); });
 }
 
 void add_report(CLI::App& app, Parsed& p) {

@@ -93,6 +93,16 @@ TEST(Matrix, SweepRangeErrors) {
   EXPECT_NE(range(R"({"from": 0, "to": 1e9})").find("expand to at most 100000 values"), std::string::npos);
 }
 
+TEST(Matrix, AComponentsOwnRefusalPointsAtTheParameterItNames) {
+  json d = base();
+  d["problems"][0] = json::parse(R"({"plugin": "khepera", "params": {"scenario": 3}, "sweep": {"robots": [1, 2]}})");
+  EXPECT_EQ(error_of(d), "m.json: khepera: robots must be >= 2 in scenario 3, got 1 (at /problems/0/sweep/robots)");
+  d = base();
+  d["optimizers"][0] = json::parse(R"({"plugin": "nlopt", "params": {"algorithm": "LN_BOBYQAA"}})");
+  EXPECT_NE(error_of(d).find("did you mean 'LN_BOBYQA'? (at /optimizers/0/params/algorithm)"), std::string::npos)
+      << error_of(d);
+}
+
 TEST(Matrix, LabelTemplatesFillInParameters) {
   json d = base();
   d["problems"][0] = json::parse(R"({"plugin": "bbob", "label": "f{function:02}-i{instance:02}-d{dimension:02}",
@@ -204,7 +214,7 @@ TEST(Matrix, BadInputMessages) {
   d["problems"][0]["params"]["upper"] = -10;
   EXPECT_EQ(error_of(d),
             "m.json: sphere: upper must be greater than lower, got lower -5.12 and upper -10 (at "
-            "/problems/0)");
+            "/problems/0/params/upper)");
   d = base();
   d["assessment"] = {{"mode", "true-value"}};
   EXPECT_EQ(error_of(d),

@@ -344,7 +344,7 @@ TEST(BadInput, SwarmScenarioTypoSuggestsSwarm) {
   d["problems"][0] = {{"plugin", "khepera"}, {"params", {{"scenario", "swarn"}}}};
   expect_refused(d.dump(),
                  "FILE: khepera: scenario must be 1, 2, 3 or \"swarm\", got \"swarn\"; did you mean "
-                 "'swarm'? (at /problems/0)");
+                 "'swarm'? (at /problems/0/params/scenario)");
 }
 
 TEST(BadInput, ProximityTopologyTypoSuggestsProximity) {

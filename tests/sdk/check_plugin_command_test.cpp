@@ -72,3 +72,19 @@ TEST(CheckPluginCommand, UsageErrors) {
 }
 
 }  // namespace
+
+TEST(CheckPluginCommand, ANameAnotherLibraryOnThePluginPathProvidesFails) {
+  // The fixture's "sphere" is also the bundled functions plugin's: the
+  // runner would refuse to load both, so check-plugin says so.
+  const auto r = noisebench::test::noisebench("check-plugin " + fixture("duplicate"));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("FAIL sphere: name: 'sphere' is also provided by "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("libnoisebench_functions.so on the plugin path: the runner refuses both together"),
+            std::string::npos)
+      << r.out;
+  // A library checked while it is on the plugin path itself is no duplicate.
+  const auto own = noisebench::test::noisebench(std::string("--plugin-dir '") + NOISEBENCH_TEST_FIXTURE_DIR +
+                                                "/faulty' check-plugin " + fixture("faulty"));
+  EXPECT_NE(own.out.find("PASS faulty: name: no other library on the plugin path provides it"), std::string::npos)
+      << own.out;
+}

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <set>
@@ -167,7 +168,46 @@ bool all_passed(const std::vector<CheckResult>& results) noexcept {
   return !results.empty() && std::all_of(results.begin(), results.end(), [](const auto& r) { return r.passed; });
 }
 
-int check_plugin_command(const CheckPluginOptions& o) {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// One check per component: no other library on the plugin path provides
+/// its name (the runner would refuse to load both).
+std::vector<CheckResult> check_names(const Registry& tested, const std::vector<std::string>& plugin_dirs,
+                                     const std::string& only) {
+  Registry path;
+  std::string unloadable;
+  try {
+    path.load_search_path(std::vector<fs::path>(plugin_dirs.begin(), plugin_dirs.end()));
+  } catch (const Error& e) {
+    unloadable = e.what();
+  }
+  std::error_code ec;
+  std::vector<CheckResult> out;
+  for (const ComponentInfo* c : tested.components()) {
+    if (!only.empty() && c->name != only) continue;
+    CheckResult r{false, c->name, "name", ""};
+    const ComponentInfo* other = path.find(c->name);
+    if (!unloadable.empty()) {
+      r.detail = "the plugin path does not load with this library's components: " + unloadable;
+    } else if (other != nullptr && fs::weakly_canonical(other->library, ec) != fs::weakly_canonical(c->library, ec)) {
+      r.detail = fmt::format(
+          "'{}' is also provided by {} on the plugin path: the runner refuses both together; "
+          "give the component another name",
+          c->name, other->library.string());
+    } else {
+      r.passed = true;
+      r.detail = "no other library on the plugin path provides it";
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+int check_plugin_command(const CheckPluginOptions& o, const std::vector<std::string>& plugin_dirs) {
   CheckOptions options;
   options.component = o.component;
   options.budget = o.budget;
@@ -186,7 +226,8 @@ int check_plugin_command(const CheckPluginOptions& o) {
   // here exactly as in a run (PluginLoadError / AbiMismatchError, exit 2).
   Registry registry;
   registry.load_library(o.library);
-  const auto results = check_components(registry, options);
+  auto results = check_components(registry, options);
+  for (auto& r : check_names(registry, plugin_dirs, o.component)) results.push_back(std::move(r));
   std::size_t failed = 0;
   for (const auto& r : results) {
     std::cout << format_check(r) << "\n";

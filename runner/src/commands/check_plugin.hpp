@@ -83,7 +83,10 @@ struct CheckPluginOptions {
 
 /// Loads the library alone, prints one line per check and a summary on
 /// stdout. Returns 0 when every check passed, 1 otherwise; a library that
-/// does not load is a PluginLoadError.
-int check_plugin_command(const CheckPluginOptions& options);
+/// does not load is a PluginLoadError. Besides the contract checks, each
+/// component's name is checked against the other libraries on the plugin
+/// path (`plugin_dirs` first, as the runner searches it): the runner refuses
+/// two libraries that provide one name.
+int check_plugin_command(const CheckPluginOptions& options, const std::vector<std::string>& plugin_dirs = {});
 
 }  // namespace noisebench::cli
