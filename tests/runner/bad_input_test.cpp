@@ -223,7 +223,7 @@ TEST(BadInput, BrokenPluginDirectory) {
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::string q(const std::filesystem::path& p) { return test::quoted(p); }
 
 /// A finished store of good() in dir/out.
 void make_store(const test::TempDir& dir) {

@@ -15,7 +15,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::string q(const std::filesystem::path& p) { return test::quoted(p); }
 
 /// Runs `noisebench evaluate ARGS` with `input` on stdin.
 test::CommandResult evaluate(const std::string& args, const std::string& input, const test::TempDir& dir) {
@@ -102,6 +102,7 @@ TEST(Evaluate, BadInputNamesTheLineAndExitsWith2) {
       {"bbob --params '{\"function\": 1'", "1 2\n", "evaluate: --params must be a JSON object, got"},
       {"bbob --params '[1]'", "1 2\n", "evaluate: --params must be a JSON object, got [1]"},
       {std::string(kF3) + " --points /nonexistent/p.txt", "", "evaluate: --points must name a readable file"},
+      {std::string(kF3) + " --points /tmp", "", "evaluate: --points must name a readable file, got the directory /tmp"},
   };
   for (const auto& c : cases) {
     const auto r = evaluate(c.args, c.input, dir);

@@ -18,13 +18,7 @@ const char* kMatrix = R"({
   "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 10}}]
 })";
 
-std::string q(const std::filesystem::path& p) {
-  // Appended, not "'" + s + "'": GCC 12 warns falsely (-Wrestrict) on that form.
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
+std::string q(const std::filesystem::path& p) { return test::quoted(p); }
 
 }  // namespace
 

@@ -46,13 +46,7 @@ const char* kLongMatrix = R"({
   "optimizers": [{"label": "RS", "plugin": "random_search", "params": {"batch_size": 100}}]
 })";
 
-std::string q(const fs::path& p) {
-  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "'" + s + "'".
-  std::string s = p.string();
-  s.insert(s.begin(), '\'');
-  s.push_back('\'');
-  return s;
-}
+std::string q(const fs::path& p) { return test::quoted(p); }
 
 std::string faulty_dir() { return std::string("--plugin-dir '") + NOISEBENCH_TEST_FIXTURE_DIR + "/faulty' "; }
 
@@ -304,10 +298,18 @@ TEST(Scale, ShardsMergedEqualTheFullRun) {
   std::string shards;
   for (int k = 1; k <= 3; ++k) {
     const std::string out = q(dir / ("s" + std::to_string(k)));
-    const auto r = test::noisebench("run " + m + " --out " + out + " -q --shard " + std::to_string(k) + "/3");
+    std::string command = "run ";
+    command += m;
+    command += " --out ";
+    command += out;
+    command += " -q --shard ";
+    command += std::to_string(k);
+    command += "/3";
+    const auto r = test::noisebench(command);
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_EQ(test::runs_without_timing(dir / ("s" + std::to_string(k))).size(), 8u);
-    shards += out + " ";
+    shards += out;
+    shards += ' ';
   }
   // Shard 1 twice: its copies are dropped.
   const auto r = test::noisebench("merge " + shards + q(dir / "s1") + " --out " + q(dir / "merged"));
@@ -354,7 +356,7 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   const auto diff = test::noisebench("merge " + q(dir / "a") + " " + q(dir / "b") + " --out " + q(dir / "ab"));
   EXPECT_EQ(diff.exit_code, 2) << diff.out;
   EXPECT_NE(diff.out.find("holds results of another matrix than"), std::string::npos) << diff.out;
-  EXPECT_FALSE(fs::exists(dir / "ab" / "runs.jsonl"));
+  EXPECT_FALSE(fs::exists(dir / "ab"));  // a refused merge leaves no directory it created
 
   const auto exists = test::noisebench("merge " + q(dir / "a") + " --out " + q(dir / "b"));
   EXPECT_EQ(exists.exit_code, 2) << exists.out;
@@ -362,6 +364,12 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   const auto nonstore = test::noisebench("merge " + q(dir / "a") + " " + q(dir.path()) + " --out " + q(dir / "c"));
   EXPECT_EQ(nonstore.exit_code, 2) << nonstore.out;
   EXPECT_NE(nonstore.out.find("not a results directory"), std::string::npos) << nonstore.out;
+  EXPECT_FALSE(fs::exists(dir / "c"));
+  // An output directory that was there before stays, whatever the merge.
+  fs::create_directories(dir / "mine");
+  const auto into = test::noisebench("merge " + q(dir / "a") + " " + q(dir.path()) + " --out " + q(dir / "mine"));
+  EXPECT_EQ(into.exit_code, 2) << into.out;
+  EXPECT_TRUE(fs::is_directory(dir / "mine"));
 }
 
 TEST(Scale, PluginFaultsFailOnlyTheirRuns) {

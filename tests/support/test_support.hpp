@@ -84,6 +84,15 @@ inline CommandResult run_shell(const std::string& command) {
   return r;
 }
 
+/// A path in single quotes, for a shell command line. Appended piecewise:
+/// GCC 12 warns falsely (-Wrestrict) on "'" + s + "'".
+inline std::string quoted(const std::filesystem::path& p) {
+  std::string s = p.string();
+  s.insert(s.begin(), '\'');
+  s.push_back('\'');
+  return s;
+}
+
 /// Runs the real noisebench binary with the given arguments (already quoted).
 inline CommandResult noisebench(const std::string& args) {
   return run_shell(std::string("'") + NOISEBENCH_TEST_BINARY + "' " + args);

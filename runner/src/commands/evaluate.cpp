@@ -23,6 +23,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -106,6 +107,10 @@ Points read_points(const EvaluateOptions& o, int dimension) {
   std::ifstream file;
   const bool from_stdin = o.points == "-";
   if (!from_stdin) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.points, ec)) {
+      throw ConfigError(fmt::format("evaluate: --points must name a readable file, got the directory {}", o.points));
+    }
     file.open(o.points);
     if (!file) throw ConfigError(fmt::format("evaluate: --points must name a readable file, got {}", o.points));
   }

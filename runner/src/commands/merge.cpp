@@ -166,7 +166,31 @@ void print_outcome(const std::vector<fs::path>& dirs, const fs::path& out, const
   }
 }
 
+/// Removes `dir` when it holds nothing but the lock a refused merge left.
+void remove_if_only_the_lock(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() != ".lock") return;
+  }
+  if (!ec) fs::remove_all(dir, ec);
+}
+
+void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g);
+
 void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
+  // A merge refused before it writes (another matrix, a missing input, not
+  // a store) leaves no output directory behind that it created.
+  std::error_code ec;
+  const bool existed = fs::exists(out, ec);
+  try {
+    write_merged(inputs, out, skip_bad, g);
+  } catch (...) {
+    if (!existed) remove_if_only_the_lock(out);
+    throw;
+  }
+}
+
+void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
   StoreWriter writer(out, "merge");
   const std::vector<fs::path> dirs(inputs.begin(), inputs.end());
   const Shared shared = read_shared(dirs);

@@ -64,7 +64,7 @@ TEST(PagmoRun, JobsTwoEqualsJobsOneThroughTheRunner) {
                          {{"plugin", "pagmo_pso"}},
                          {{"label", "CS"}, {"plugin", "pagmo"}, {"params", {{"algorithm", "compass_search"}}}}}}};
   test::write_file(dir / "m.json", matrix.dump(2));
-  auto q = [](const std::filesystem::path& p) { return "'" + p.string() + "'"; };
+  const auto q = [](const std::filesystem::path& p) { return test::quoted(p); };
   const auto one = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "j1") + " --jobs 1 -q");
   ASSERT_EQ(one.exit_code, 0) << one.out;
   const auto two = test::noisebench("run " + q(dir / "m.json") + " --out " + q(dir / "j2") + " --jobs 2 -q");

@@ -6,6 +6,7 @@
 
 #include <noisebench/problem.hpp>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,9 +52,7 @@ Eigen::MatrixXd points(const Case& c, const Eigen::VectorXd& x_opt) {
   return x;
 }
 
-std::string name_of(const Case& c) {
-  return "f" + std::to_string(c.function) + " i" + std::to_string(c.instance) + " d" + std::to_string(c.dimension);
-}
+std::string name_of(const Case& c) { return fmt::format("f{} i{} d{}", c.function, c.instance, c.dimension); }
 
 void expect_coco(double got, double want, const std::string& what) {
   const double err = std::abs(got - want);
