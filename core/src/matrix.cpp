@@ -473,6 +473,13 @@ void parse_sweep(const Ctx& ctx, const json& e, const std::string& pointer, Entr
       } catch (const ParameterError& err) {
         throw ConfigError(err.what());
       }
+      // A value given twice would make two cells of one configuration.
+      for (std::size_t j = 0; j < i; ++j) {
+        if (values[j] == values[i]) {
+          ctx.fail(it.value().is_array() ? at + "/" + std::to_string(i) : at, "sweep." + it.key(),
+                   fmt::format("hold distinct values (entry {} repeats entry {})", i, j), given[i]);
+        }
+      }
     }
     entry.axes.emplace_back(it.key(), std::move(values));
   }

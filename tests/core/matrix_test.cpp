@@ -103,6 +103,15 @@ TEST(Matrix, AComponentsOwnRefusalPointsAtTheParameterItNames) {
       << error_of(d);
 }
 
+TEST(Matrix, ASweepValueGivenTwiceIsRefusedWhereItRepeats) {
+  json d = base();
+  d["problems"][0]["sweep"] = json::parse(R"({"dimension": [2, 3, 2.0]})");
+  d["problems"][0]["params"].erase("dimension");
+  EXPECT_EQ(error_of(d),
+            "m.json: sweep.dimension must hold distinct values (entry 2 repeats entry 0), got 2.0 (at "
+            "/problems/0/sweep/dimension/2)");
+}
+
 TEST(Matrix, LabelTemplatesFillInParameters) {
   json d = base();
   d["problems"][0] = json::parse(R"({"plugin": "bbob", "label": "f{function:02}-i{instance:02}-d{dimension:02}",
