@@ -50,7 +50,9 @@ TEST(Render, FiguresAreByteIdenticalWithOneAndSeveralProcesses) {
   EXPECT_EQ(images, 2 * one.figures);
   // 2: the batches of a small report are single figures; 3: uneven shares.
   for (unsigned processes : {2u, 3u}) {
-    const fs::path dir = base / ("p" + std::to_string(processes));
+    std::string name = std::to_string(processes);
+    name.insert(name.begin(), 'p');  // not "p" + s: GCC 12 warns falsely (-Wrestrict) on that form
+    const fs::path dir = base / name;
     const auto many = report_with(s.results, dir, processes);
     EXPECT_EQ(many.figures, one.figures);
     const auto got = files_of(dir / "figures");
