@@ -218,7 +218,13 @@ void render(const json& v, int depth, std::string& out, std::size_t limit) {
 std::string show_value(const json& v) {
   std::string s;
   render(v, 0, s, 64);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  if (s.size() > 60) {
+    // Cut at a character boundary: never inside a UTF-8 sequence (the text
+    // is valid UTF-8: render replaces invalid bytes).
+    std::size_t cut = 57;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+    s = s.substr(0, cut) + "...";
+  }
   return s;
 }
 

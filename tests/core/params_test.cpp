@@ -101,3 +101,20 @@ TEST(Params, ADefaultThatBreaksItsOwnRuleIsRefusedWhenResolved) {
                  "component; give width in the matrix (at /noise/0/params in m.json)");
   }
 }
+
+TEST(Params, AShortenedValueInAMessageIsStillValidUtf8) {
+  // One ASCII letter, then 70 two-byte characters: cut at 57 bytes, the
+  // text would end with the first byte of one.
+  std::string text = "x";
+  for (int i = 0; i < 70; ++i) text += "\xc3\xa9";  // e acute
+  const std::string shown = noisebench::show_value(json(text));
+  ASSERT_GT(shown.size(), 5u);
+  EXPECT_EQ(shown.substr(shown.size() - 3), "...");
+  const std::string body = shown.substr(0, shown.size() - 3);
+  ASSERT_EQ(body.substr(0, 2), "\"x");
+  const std::string chars = body.substr(2);
+  ASSERT_EQ(chars.size() % 2, 0u) << "a character cut in half";
+  for (std::size_t k = 0; k < chars.size(); k += 2) EXPECT_EQ(chars.substr(k, 2), "\xc3\xa9") << k;
+  // Invalid bytes become U+FFFD, so the message is valid UTF-8 too.
+  EXPECT_EQ(noisebench::show_value(json(std::string("a\xff"))), "\"a\xef\xbf\xbd\"");
+}

@@ -393,6 +393,10 @@ TEST(Scale, PluginFaultsFailOnlyTheirRuns) {
   const auto hard = test::noisebench(faulty_dir() + "run " + q(dir / "hard.json") + " --out " + q(dir / "hard") +
                                      " -q --jobs 2 --isolate");
   EXPECT_EQ(hard.exit_code, 1) << hard.out;
+  // The progress line counts the crashed runs apart from the failed ones.
+  const auto shown = test::noisebench(faulty_dir() + "run " + q(dir / "hard.json") + " --out " + q(dir / "shown") +
+                                      " --jobs 2 --isolate");
+  EXPECT_NE(shown.out.find("runs 10/10  failed 4  crashed 4  "), std::string::npos) << shown.out;
 
   const auto soft_runs = test::runs_without_timing(dir / "soft");
   const auto hard_runs = test::runs_without_timing(dir / "hard");

@@ -28,10 +28,14 @@ Progress::Progress(std::size_t total, std::size_t already, bool quiet)
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
-void Progress::done(bool ok, std::int64_t evaluations) {
+void Progress::done(std::string_view status, std::int64_t evaluations) {
   std::lock_guard lock(mutex_);
   ++done_;
-  if (!ok) ++failed_;
+  if (status == "crashed") {
+    ++crashed_;
+  } else if (status != "ok") {
+    ++failed_;
+  }
   evaluations_ += evaluations;
   maybe_print();
 }
@@ -62,8 +66,10 @@ void Progress::print(bool final_line) {
   const double rate = elapsed > 0 ? static_cast<double>(evaluations_) / elapsed : 0.0;
   const std::size_t left = total_ > recorded ? total_ - recorded : 0;
   const double eta = done_ > 0 ? elapsed / static_cast<double>(done_) * static_cast<double>(left) : -1.0;
-  const std::string line = fmt::format("runs {}/{}  failed {}  {:.3g} evals/s  elapsed {}  eta {}", recorded, total_,
-                                       failed_, rate, duration(elapsed), final_line ? "0s" : duration(eta));
+  // Crashed runs (--isolate) apart from failed ones, as the records say.
+  const std::string crashed = crashed_ > 0 ? fmt::format("  crashed {}", crashed_) : std::string();
+  const std::string line = fmt::format("runs {}/{}  failed {}{}  {:.3g} evals/s  elapsed {}  eta {}", recorded, total_,
+                                       failed_, crashed, rate, duration(elapsed), final_line ? "0s" : duration(eta));
   if (tty_) {
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
   } else {

@@ -131,7 +131,7 @@ void record_output(ResultsStore& store, RunOutput& output, Progress& progress) {
     output.record.trace = store.write_trace(output.record.cell, output.record.run, output.trace_csv);
   }
   store.append(output.record);
-  progress.done(output.record.status == "ok", output.record.evaluations);
+  progress.done(output.record.status, output.record.evaluations);
   static std::size_t recorded = 0;  // the one driving thread records
   test_hold(++recorded);
 }
