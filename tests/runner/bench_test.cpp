@@ -67,6 +67,9 @@ TEST(Bench, UnknownFlagsAreRefused) {
     "problems": [{"plugin": "sphere"}], "optimizers": [{"plugin": "random_search"}]})");
   const auto r = test::noisebench("bench '" + (dir / "m.json").string() + "' --benchmark_nonsense=1");
   EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out,
+            "noisebench: error: bench: unrecognised argument '--benchmark_nonsense=1' (Google Benchmark's flags are "
+            "--benchmark_filter, --benchmark_min_time, --benchmark_repetitions, ...: see noisebench bench --help)\n");
 }
 
 TEST(Bench, AFilterThatMatchesNothingOrAnOutputInNoDirectoryIsAnError) {

@@ -212,8 +212,13 @@ void initialise_benchmark(std::vector<std::string>& args) {
   for (auto& a : args) argv.push_back(a.data());
   int argc = static_cast<int>(argv.size());
   benchmark::Initialize(&argc, argv.data());
-  if (benchmark::ReportUnrecognizedArguments(argc, argv.data())) {
-    throw ConfigError("bench: unrecognised arguments (see --help for the Google Benchmark flags)");
+  // What Initialize left is not a Google Benchmark flag: one line naming it
+  // (its own ReportUnrecognizedArguments would print a second).
+  if (argc > 1) {
+    throw ConfigError(fmt::format(
+        "bench: unrecognised argument '{}' (Google Benchmark's flags are --benchmark_filter, --benchmark_min_time, "
+        "--benchmark_repetitions, ...: see noisebench bench --help)",
+        argv[1]));
   }
 }
 
