@@ -56,21 +56,6 @@ std::string line_column(const std::string& text, std::size_t offset) {
   return fmt::format("line {}, column {}", line, column);
 }
 
-/// RFC 6901: '~' and '/' in a key are written "~0" and "~1" in a pointer.
-std::string pointer_token(const std::string& key) {
-  std::string out;
-  for (const char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 /// Follows the parser through the document to refuse a key given twice in
 /// one object: JSON parsers keep one of the two values (nlohmann the last),
 /// so a matrix with "runs" twice would silently run what its author did not
@@ -97,8 +82,8 @@ class DuplicateKeys {
         const std::string key = parsed.get<std::string>();
         Frame& f = frames_.back();
         if (!f.keys.insert(key).second) {
-          throw ConfigError(fmt::format("{}: key '{}' must appear once in an object, got it twice (at {}/{})", subject_,
-                                        key, pointer_to_top(), pointer_token(key)));
+          throw ConfigError(fmt::format("{}: key '{}' must appear once in an object, got it twice (at {})", subject_,
+                                        key, (pointer_to_top() / key).to_string()));
         }
         f.key = key;
         break;
@@ -123,12 +108,12 @@ class DuplicateKeys {
     if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
   }
 
-  // The pointer of the innermost open container.
-  std::string pointer_to_top() const {
-    std::string out;
+  // The pointer of the innermost open container (json_pointer escapes '~' and '/').
+  json::json_pointer pointer_to_top() const {
+    json::json_pointer out;
     for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
       const Frame& f = frames_[i];
-      out += "/" + (f.object ? pointer_token(f.key) : std::to_string(f.count - 1));
+      out = f.object ? out / f.key : out / (f.count - 1);
     }
     return out;
   }
@@ -346,12 +331,12 @@ std::string fill_label(const Ctx& ctx, const std::string& label, const json& par
       const std::string spec = name.substr(colon + 1);
       name = name.substr(0, colon);
       // W is 1 to 20 digits wide: a whole number has at most 20 characters.
-      const bool digits =
-          spec.size() >= 2 && spec[0] == '0' && spec.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits || spec.size() > 3 || std::stoi(spec.substr(1)) < 1 || std::stoi(spec.substr(1)) > 20) {
+      const bool digits = spec.size() >= 2 && spec.size() <= 3 && spec[0] == '0' &&
+                          spec.find_first_not_of("0123456789") == std::string::npos;
+      width = digits ? std::stoi(spec.substr(1)) : 0;
+      if (width < 1 || width > 20) {
         ctx.fail(pointer, "label", "write a placeholder as {name} or {name:0W} (W from 1 to 20, zero-padded)", label);
       }
-      width = std::stoi(spec.substr(1));
     }
     if (!params.contains(name)) {
       std::vector<std::string> names;
@@ -726,7 +711,7 @@ std::string refusal_pointer(const json& doc, const std::string& entry, const std
   const json& e = doc.at(at);
   for (const char* part : {"params", "sweep"}) {
     if (e.contains(part) && e.at(part).is_object() && e.at(part).contains(field)) {
-      return entry + "/" + part + "/" + pointer_token(field);
+      return (at / part / field).to_string();
     }
   }
   return entry;

@@ -879,6 +879,7 @@ void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
 void refuse_damaged_traces(const fs::path& dir, StoreText& t) {
   StoreContents& c = t.contents;
   const auto problems = damaged_traces(dir, c.runs);
+  if (std::none_of(problems.begin(), problems.end(), [](const auto& p) { return p.has_value(); })) return;
   std::map<std::size_t, std::string> why;  // line -> reason
   std::vector<RunRecord> runs;
   std::vector<std::size_t> lines;
@@ -891,7 +892,6 @@ void refuse_damaged_traces(const fs::path& dir, StoreText& t) {
       lines.push_back(c.run_lines[k]);
     }
   }
-  if (why.empty()) return;
   c.runs = std::move(runs);
   c.run_lines = std::move(lines);
   for_each_line(t.text, [&](std::size_t number, std::string_view line) {

@@ -175,21 +175,6 @@ void remove_if_only_the_lock(const fs::path& dir) {
   if (!ec) fs::remove_all(dir, ec);
 }
 
-void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g);
-
-void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
-  // A merge refused before it writes (another matrix, a missing input, not
-  // a store) leaves no output directory behind that it created.
-  std::error_code ec;
-  const bool existed = fs::exists(out, ec);
-  try {
-    write_merged(inputs, out, skip_bad, g);
-  } catch (...) {
-    if (!existed) remove_if_only_the_lock(out);
-    throw;
-  }
-}
-
 void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
   StoreWriter writer(out, "merge");
   const std::vector<fs::path> dirs(inputs.begin(), inputs.end());
@@ -202,6 +187,19 @@ void write_merged(const std::vector<std::string>& inputs, const fs::path& out, b
   for (std::size_t i = 0; i < dirs.size(); ++i) merge_one(dirs, i, texts[i], writer, tally);
   writer.finish(shared.matrix, shared.cells, merged_manifest(dirs[0], tally, g));
   print_outcome(dirs, out, shared.cells, skipped, tally, g);
+}
+
+void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
+  // A merge refused before it writes (another matrix, a missing input, not
+  // a store) leaves no output directory behind that it created.
+  std::error_code ec;
+  const bool existed = fs::exists(out, ec);
+  try {
+    write_merged(inputs, out, skip_bad, g);
+  } catch (...) {
+    if (!existed) remove_if_only_the_lock(out);
+    throw;
+  }
 }
 
 }  // namespace
