@@ -35,6 +35,9 @@ find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+# xsimd (header-only) for the Khepera simulator's lanes engine. Its CMake
+# package would link xtl, which Debian's xsimd does not need: the headers do.
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 find_package(benchmark REQUIRED)  # `noisebench bench` and bench/
 if(NOISEBENCH_WITH_MPI)
   find_package(MPI COMPONENTS C QUIET)

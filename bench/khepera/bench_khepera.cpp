@@ -14,6 +14,13 @@
 //                                 thread CPU time (fair on a busy machine);
 //                                 counters current_us, previous_us (per episode)
 //                                 and ratio = current / previous
+//   khepera/scenario:1/lanes:<isa>/vs_previous   the same for the lanes engine
+//                                 (lanes.hpp) with instruction set sse2, avx2,
+//                                 avx512 or best: 64 episodes per batch against 64
+//                                 episodes of the previous simulator;
+//                                 counters lanes_us, previous_us and ratio
+//   khepera/scenario:S/engine:lanes   the problem on the lanes engine, batches
+//                                 of 60 (the reproduction's swarm and population)
 //
 // Candidates cycle through 64 fixed draws from the initialisation box
 // [-20, 20]^22, the mix an optimizer evaluates in its first iterations.
@@ -22,6 +29,7 @@
 // evaluation in at most 24 us.
 #include "bench_support.hpp"
 
+#include <noisebench/khepera/lanes.hpp>
 #include <noisebench/khepera/previous/simulator.hpp>
 #include <noisebench/khepera/problem.hpp>
 #include <noisebench/khepera/simulator.hpp>
@@ -32,6 +40,8 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace nk = noisebench::khepera;
 
@@ -136,12 +146,65 @@ void versus_previous(benchmark::State& state) {
   state.SetItemsProcessed(2 * episodes);
 }
 
+// Batches of scenario-1 episodes on the lanes engine against as many
+// episodes of the previous simulator, alternately.
+void lanes_versus_previous(benchmark::State& state, nk::LaneIsa isa) {
+  if (!nk::LaneSimulator::available(isa)) {
+    state.SkipWithError("this processor does not run that instruction set");
+    return;
+  }
+  nk::LaneSimulator lanes(nk::SimConfig{}, 1);
+  lanes.use(isa);
+  nk::previous::Simulator previous(nk::previous::SimConfig{}, 1);
+  const Eigen::MatrixXd pool = candidate_pool(2005);
+  std::vector<nk::LaneDriver> drivers;
+  for (Eigen::Index c = 0; c < kPool; ++c) drivers.push_back(nk::LaneDriver::network(pool.col(c).data()));
+  std::vector<std::uint64_t> seeds(kPool);
+  std::vector<nk::FitnessTerms> out(kPool);
+  nk::NeuralController net;
+  nk::Controller* previous_drivers[] = {&net};
+  std::array<nk::previous::FitnessTerms, 1> fb;
+  noisebench::Rng ra(1), rb(1);
+  double t_lanes = 0, t_previous = 0;
+  std::int64_t episodes = 0;
+  for (auto _ : state) {
+    for (auto& s : seeds) s = ra.next_u64();
+    const double t0 = thread_seconds();
+    lanes.run(drivers, seeds, 240, 0.5, out);
+    benchmark::DoNotOptimize(out.data());
+    const double t1 = thread_seconds();
+    for (Eigen::Index c = 0; c < kPool; ++c) {
+      net.set_weights(pool.col(c).data());
+      previous.run_episode(previous_drivers, 240, rb, fb);
+      benchmark::DoNotOptimize(fb[0].fitness);
+    }
+    const double t2 = thread_seconds();
+    t_lanes += t1 - t0;
+    t_previous += t2 - t1;
+    episodes += kPool;
+  }
+  state.counters["lanes_us"] = 1e6 * t_lanes / static_cast<double>(episodes);
+  state.counters["previous_us"] = 1e6 * t_previous / static_cast<double>(episodes);
+  state.counters["ratio"] = t_lanes / t_previous;
+  state.SetLabel(nk::LaneSimulator::name(isa));
+  state.SetItemsProcessed(2 * episodes);
+}
+
 void register_all() {
   benchmark::RegisterBenchmark("khepera/scenario:1", problem_benchmark, nlohmann::json{{"scenario", 1}}, 1);
   benchmark::RegisterBenchmark("khepera/scenario:1/motor:instant", problem_benchmark,
                                nlohmann::json{{"scenario", 1}, {"motor_model", "instant"}}, 1);
   benchmark::RegisterBenchmark("khepera/scenario:1/vs_previous", versus_previous);
+  for (const auto& [name, isa] : {std::pair{"sse2", nk::LaneIsa::sse2}, std::pair{"avx2", nk::LaneIsa::avx2},
+                                  std::pair{"avx512", nk::LaneIsa::avx512}, std::pair{"best", nk::LaneIsa::best}}) {
+    benchmark::RegisterBenchmark((std::string("khepera/scenario:1/lanes:") + name + "/vs_previous").c_str(),
+                                 lanes_versus_previous, isa);
+  }
   benchmark::RegisterBenchmark("khepera/scenario:2", problem_benchmark, nlohmann::json{{"scenario", 2}}, 1);
+  for (int scenario : {1, 2, 3}) {
+    benchmark::RegisterBenchmark(("khepera/scenario:" + std::to_string(scenario) + "/engine:lanes").c_str(),
+                                 problem_benchmark, nlohmann::json{{"scenario", scenario}, {"engine", "lanes"}}, 60);
+  }
   for (int robots : {2, 4, 8}) {
     benchmark::RegisterBenchmark(("khepera/scenario:3/robots:" + std::to_string(robots)).c_str(), problem_benchmark,
                                  nlohmann::json{{"scenario", 3}, {"robots", robots}}, robots);

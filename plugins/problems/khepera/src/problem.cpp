@@ -98,6 +98,10 @@ Schema khepera_schema() {
             .at_most(1.0));
   s.add(Param::choice("fitness", "episode", {"episode", "per_step"},
                       "episode: F from episode means (paper); per_step: F every step, averaged"));
+  s.add(Param::choice("engine", "exact", {"exact", "lanes"},
+                      "exact: the double-precision simulator, one episode at a time, one stream per batch; lanes: "
+                      "single precision, several episodes per SIMD vector, one stream per episode (docs/khepera.md, "
+                      "\"Engines\")"));
   s.add(Param::any("obstacle_controller", "braitenberg",
                    "scenario 2 obstacle and scenario 3 filler: \"braitenberg\" or 22 controller weights"));
   return s;
@@ -147,6 +151,7 @@ KheperaSettings KheperaSettings::from_json(const json& given) {
   c.fitness = p.at("fitness").get<std::string>() == "per_step" ? FitnessVariant::per_step : FitnessVariant::episode;
   k.init_half_width = p.at("init_half_width").get<double>();
   k.initial_output = p.at("initial_output").get<double>();
+  k.lanes = p.at("engine").get<std::string>() == "lanes";
 
   const json& obstacle = p.at("obstacle_controller");
   const std::string obstacle_rule = "be \"braitenberg\" or a list of 22 finite numbers";
@@ -169,6 +174,11 @@ KheperaSettings KheperaSettings::from_json(const json& given) {
   // Rules across parameters.
   if (k.scenario == 3 && k.robots < 2) {
     reject("robots", k.swarm ? "be >= 2 in scenario swarm" : "be >= 2 in scenario 3", p.at("robots"));
+  }
+  if (k.lanes && k.swarm) reject("engine", "be \"exact\" in scenario swarm (contacts need Simulator)", p.at("engine"));
+  if (k.lanes) {
+    const std::string why = LaneSimulator::unsupported(c);
+    if (!why.empty()) throw ParameterError(std::string(kSubject) + ": " + why);
   }
   try {
     Simulator::validate(c);
@@ -200,6 +210,7 @@ Khepera::Khepera(const json& params)
   terms_.assign(n, FitnessTerms{});
   for (std::size_t i = 0; i < n; ++i) drivers_[i] = &learners_[i];
   if (settings_.scenario == 2) drivers_[1] = obstacle_.get();
+  if (settings_.lanes) lanes_ = std::make_unique<LaneSimulator>(settings_.sim, n);
 }
 
 ProblemInfo Khepera::info() const {
@@ -232,6 +243,10 @@ void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
       throw EvaluationError("candidate " + std::to_string(c) + " has a non-finite weight");
     }
   }
+  if (lanes_) {
+    evaluate_lanes(x, out, rng);
+    return;
+  }
   const auto count = static_cast<std::size_t>(x.cols());
   if (settings_.swarm) graph_.reset(count);
   // Scenarios 1 and 2 score one candidate (slot 0) per episode; scenario 3
@@ -257,6 +272,34 @@ void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
     }
     for (std::size_t k = 0; k < per && first + k < count; ++k) {
       out[static_cast<Eigen::Index>(first + k)] = terms_[k].fitness;
+    }
+  }
+}
+
+void Khepera::evaluate_lanes(const CandidatesRef& x, ValuesRef out, Rng& rng) {
+  // The episodes evaluate() would run, all at once: candidate first + k in
+  // slot k (scenario 3), the obstacle or fillers elsewhere; each episode's
+  // seed is the batch stream's next draw, in episode order.
+  const auto count = static_cast<std::size_t>(x.cols());
+  const std::size_t n = lanes_->robot_count();
+  const std::size_t per = settings_.scenario == 3 ? n : 1;
+  const std::size_t episodes = (count + per - 1) / per;
+  const LaneDriver filler = settings_.obstacle_braitenberg ? LaneDriver::braitenberg()
+                                                           : LaneDriver::network(settings_.obstacle_weights.data());
+  lane_drivers_.assign(episodes * n, filler);
+  lane_seeds_.resize(episodes);
+  lane_terms_.resize(episodes * n);
+  for (std::size_t e = 0; e < episodes; ++e) {
+    for (std::size_t k = 0; k < per; ++k) {
+      const std::size_t c = e * per + k;
+      if (c < count) lane_drivers_[e * n + k] = LaneDriver::network(x.col(static_cast<Eigen::Index>(c)).data());
+    }
+    lane_seeds_[e] = rng.next_u64();
+  }
+  lanes_->run(lane_drivers_, lane_seeds_, settings_.steps, settings_.initial_output, lane_terms_);
+  for (std::size_t e = 0; e < episodes; ++e) {
+    for (std::size_t k = 0; k < per && e * per + k < count; ++k) {
+      out[static_cast<Eigen::Index>(e * per + k)] = lane_terms_[e * n + k].fitness;
     }
   }
 }

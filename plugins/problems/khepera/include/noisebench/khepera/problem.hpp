@@ -45,6 +45,7 @@
 #pragma once
 
 #include <noisebench/khepera/controller.hpp>
+#include <noisebench/khepera/lanes.hpp>
 #include <noisebench/khepera/simulator.hpp>
 #include <noisebench/neighbourhood.hpp>
 #include <noisebench/params.hpp>
@@ -82,6 +83,9 @@ struct KheperaSettings {
   SimConfig sim;
   double init_half_width = 20.0;
   double initial_output = 0.5;  ///< neurons' previous output at the start of an episode
+  /// Evaluations on the lanes engine (lanes.hpp: single precision, several
+  /// episodes per vector, one stream per episode) instead of Simulator.
+  bool lanes = false;
   /// Obstacle (scenario 2) and filler (scenario 3) controller: Braitenberg,
   /// or a NeuralController with `obstacle_weights`.
   bool obstacle_braitenberg = true;
@@ -156,7 +160,7 @@ class Khepera final : public Problem {
   nlohmann::json trajectory(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng);
 
   /// Episodes simulated so far (scenario 3: one per group of R candidates).
-  std::uint64_t episodes() const noexcept { return sim_.episodes(); }
+  std::uint64_t episodes() const noexcept { return sim_.episodes() + (lanes_ ? lanes_->episodes() : 0); }
   /// Robots in one episode: 1, 2, or R.
   std::size_t robots_per_episode() const noexcept { return sim_.robot_count(); }
   const KheperaSettings& settings() const noexcept { return settings_; }
@@ -172,6 +176,12 @@ class Khepera final : public Problem {
   std::vector<NeuralController> learners_;  // one per robot slot
   std::vector<Controller*> drivers_;        // what drives each robot this episode
   std::vector<FitnessTerms> terms_;
+  // engine "lanes": the engine and one batch's drivers, seeds and results.
+  std::unique_ptr<LaneSimulator> lanes_;
+  std::vector<LaneDriver> lane_drivers_;
+  std::vector<std::uint64_t> lane_seeds_;
+  std::vector<FitnessTerms> lane_terms_;
+  void evaluate_lanes(const CandidatesRef& x, ValuesRef out, Rng& rng);
   NeighbourhoodGraph contacts_;  // swarm: this episode's contacts, by slot
   NeighbourhoodGraph graph_;     // swarm: the latest batch's graph, by column
 };
