@@ -133,6 +133,7 @@ LaneSimulator::LaneSimulator(const SimConfig& config, std::size_t robots)
     : config_(config), robots_(robots), placer_(config, robots) {
   const std::string why = unsupported(config);
   if (!why.empty()) throw std::invalid_argument(why);
+  scratch_.resize(robots * lanes_detail::kScratchPerRobot);
 }
 
 void LaneSimulator::use(LaneIsa isa) {
@@ -196,6 +197,8 @@ void LaneSimulator::run(std::span<const LaneDriver> drivers, std::span<const std
   job.vehicle = braitenberg_.data();
   job.streams = streams_.data();
   job.sums = sums_.data();
+  job.scratch = scratch_.data();
+  job.scratch_bytes = scratch_.size();
   switch (resolve(isa_)) {
     case LaneIsa::avx512:
       lanes_detail::run_avx512(job);

@@ -18,7 +18,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <vector>
+#include <memory>
+#include <new>
+#include <span>
+#include <type_traits>
 
 namespace noisebench::khepera::lanes_detail {
 
@@ -30,6 +33,8 @@ inline constexpr std::size_t kWalls = 8;
 // Per robot and lane: speed, turn, per-step fitness, then the 8 readings.
 inline constexpr std::size_t kSums = 3 + kSensors;
 inline constexpr int kCollisionIterations = 16;
+// Scratch bytes per robot a batch needs for the loop's state (at most).
+inline constexpr std::size_t kScratchPerRobot = 96 * kMaxLanes * sizeof(float);
 
 // The simulator's numbers in single precision (lanes.cpp fills them from SimConfig).
 struct Constants {
@@ -65,6 +70,8 @@ struct Job {
   const float* vehicle = nullptr;          // [i * lanes + lane]: 1 where a Braitenberg vehicle drives, else 0
   const std::uint32_t* streams = nullptr;  // [word * lanes + lane], 4 words of xoshiro128+ state
   float* sums = nullptr;                   // [(i * kSums + s) * lanes + lane]
+  void* scratch = nullptr;                 // robots * kScratchPerRobot bytes for the loop
+  std::size_t scratch_bytes = 0;
 };
 
 // Internal linkage: each instruction set's file compiles its own copy, and
@@ -172,6 +179,7 @@ struct Kernel {
     B wall[kWalls];  // signed distance of the centre from each wall's line
     B nearest;
     B advance, qx, qy, tx, ty, fix, midx, midy;
+    B cl, cr;  // the step's commands
     B al, ar;  // the step's actual mean speeds after slip
     B sum_speed, sum_turn, sum_step;
     B sum_read[kSensors];
@@ -190,7 +198,7 @@ struct Kernel {
   }
 
   // The noise-free readings of robot i (linear model).
-  static void sense(const Constants& k, std::vector<Robot>& bodies, std::size_t i) noexcept {
+  static void sense(const Constants& k, std::span<Robot> bodies, std::size_t i) noexcept {
     Robot& b = bodies[i];
     const float see = k.reach + k.radius;
     M anything = b.nearest < B(k.reach);
@@ -363,7 +371,7 @@ struct Kernel {
   }
 
   // One pass pushing overlapping pairs apart where `active`; the lanes where any pair was.
-  static M push_apart(const Constants& k, std::vector<Robot>& bodies, M active) noexcept {
+  static M push_apart(const Constants& k, std::span<Robot> bodies, M active) noexcept {
     const B min_d(2.0f * k.radius);
     // Overlaps below ~1e-6 of a diameter are rounding, not contact.
     const B min_d2(4.0f * k.radius * k.radius * (1.0f - 1e-6f));
@@ -391,7 +399,7 @@ struct Kernel {
 
   // The sub-steps of every robot by the midpoint rule, each followed by the
   // collision resolution (robots apart, then out of the walls).
-  static void move(const Constants& k, std::vector<Robot>& bodies) noexcept {
+  static void move(const Constants& k, std::span<Robot> bodies) noexcept {
     const std::size_t n = bodies.size();
     const M all(true);
     // The walls that some robot of some lane may touch during this step (by
@@ -457,8 +465,15 @@ struct Kernel {
   static void run(const Job& job) noexcept {
     const Constants& k = *job.k;
     const std::size_t n = job.robots, L = job.lanes;
-    std::vector<Robot> bodies(n);
-    std::vector<B> cl(n), cr(n);
+    // The robots' state in the caller's scratch memory: no allocation per batch.
+    static_assert(sizeof(Robot) + alignof(Robot) <= kScratchPerRobot, "kScratchPerRobot holds a robot");
+    static_assert(std::is_trivially_destructible_v<Robot>, "the scratch memory is reused without destructors");
+    void* place = job.scratch;
+    std::size_t room = job.scratch_bytes;
+    Robot* const first_robot = static_cast<Robot*>(std::align(alignof(Robot), n * sizeof(Robot), place, room));
+    if (first_robot == nullptr) return;  // LaneSimulator sizes the scratch for kScratchPerRobot per robot
+    for (std::size_t i = 0; i < n; ++i) new (first_robot + i) Robot{};
+    const std::span<Robot> bodies(first_robot, n);
     for (std::size_t first = 0; first < L; first += W) {
       const auto load = [first](const float* p) { return B::load_unaligned(p + first); };
       for (std::size_t i = 0; i < n; ++i) {
@@ -484,10 +499,11 @@ struct Kernel {
           add_noise(k, bodies[i], rng);
         }
         for (std::size_t i = 0; i < n; ++i) {
-          act(k, job, first, i, bodies[i], cl[i], cr[i]);
-          if (k.instant) accumulate(k, bodies[i], cl[i], cr[i]);
+          Robot& b = bodies[i];
+          act(k, job, first, i, b, b.cl, b.cr);
+          if (k.instant) accumulate(k, b, b.cl, b.cr);
         }
-        for (std::size_t i = 0; i < n; ++i) drive(k, bodies[i], cl[i], cr[i], rng);
+        for (Robot& b : bodies) drive(k, b, b.cl, b.cr, rng);
         move(k, bodies);
         if (!k.instant) {
           for (Robot& b : bodies) {

@@ -102,6 +102,7 @@ class LaneSimulator {
   // Buffers of the last batch (structure of arrays, reused).
   std::vector<float> poses_, weights_, braitenberg_, sums_;
   std::vector<std::uint32_t> streams_;
+  std::vector<unsigned char> scratch_;  // the loop's robot state
   std::uint64_t episodes_ = 0;
 };
 
