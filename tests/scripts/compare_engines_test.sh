@@ -58,4 +58,10 @@ JSON
 "$nb" --quiet run "$tmp/sphere.json" --out "$tmp/sphere" > /dev/null
 expect_usage "no ok run of a khepera cell" "$tmp/sphere"
 expect_usage "unrecognized arguments" "$tmp/lanes" --bogus
+mkdir -p "$tmp/broken"
+cp "$tmp/lanes/cells.json" "$tmp/broken/"
+echo '{not json' > "$tmp/broken/runs.jsonl"
+expect_usage "cannot read the store" "$tmp/broken"
+# A bad second store is refused before the first is assessed again.
+expect_usage "cannot read the store" "$tmp/lanes" "$tmp/broken"
 echo "compare-engines: all checks passed"

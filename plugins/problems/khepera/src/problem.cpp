@@ -210,7 +210,14 @@ Khepera::Khepera(const json& params)
   terms_.assign(n, FitnessTerms{});
   for (std::size_t i = 0; i < n; ++i) drivers_[i] = &learners_[i];
   if (settings_.scenario == 2) drivers_[1] = obstacle_.get();
-  if (settings_.lanes) lanes_ = std::make_unique<LaneSimulator>(settings_.sim, n);
+  if (settings_.lanes) {
+    try {
+      lanes_ = std::make_unique<LaneSimulator>(settings_.sim, n);
+    } catch (const std::invalid_argument& e) {
+      // NOISEBENCH_LANES_ISA (the configuration is checked before).
+      throw ConfigError(std::string(kSubject) + ": " + e.what());
+    }
+  }
 }
 
 ProblemInfo Khepera::info() const {

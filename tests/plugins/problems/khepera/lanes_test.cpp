@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -163,6 +164,26 @@ void expect_same_distribution(const Sample& a, const Sample& b, const std::strin
 
 constexpr int kEpisodes = 1500;
 
+// The default and configurations that take the other paths of the loop:
+// instant motors, the per-step fitness, a square arena with 3 sub-steps, and
+// a narrow wheel base whose turns are too large for the short series.
+std::vector<nk::SimConfig> other_configs() {
+  std::vector<nk::SimConfig> out(5);
+  out[1].motor_model = nk::MotorModel::instant;
+  out[2].fitness = nk::FitnessVariant::per_step;
+  out[3].arena_corner = 0.0;
+  out[3].substeps = 3;
+  out[4].wheel_base = 0.005;
+  return out;
+}
+
+// Slot 0: a network; other slots: networks and Braitenberg vehicles by turns
+// from episode to episode (as in the last, partly filled episode of a batch).
+nk::LaneDriver mixed_driver(const std::vector<Weights>& nets, std::size_t episode, std::size_t slot) {
+  if (slot > 0 && (episode + slot) % 2 == 0) return nk::LaneDriver::braitenberg();
+  return nk::LaneDriver::network(nets[(episode + slot) % nets.size()].data());
+}
+
 }  // namespace
 
 TEST(KheperaLanes, SameFitnessDistributionsAsTheExactEngineAlone) {
@@ -204,8 +225,10 @@ TEST(KheperaLanes, SameFitnessDistributionsForTheOtherOptions) {
   nk::SimConfig square;
   square.arena_corner = 0.0;
   square.substeps = 3;
-  const std::array<std::pair<const char*, nk::SimConfig>, 3> configs{
-      {{"instant", instant}, {"per_step", per_step}, {"square, 3 sub-steps", square}}};
+  nk::SimConfig narrow;  // turns too large for the short series: the lanes' own sine and cosine
+  narrow.wheel_base = 0.005;
+  const std::array<std::pair<const char*, nk::SimConfig>, 4> configs{
+      {{"instant", instant}, {"per_step", per_step}, {"square, 3 sub-steps", square}, {"wheel base 5 mm", narrow}}};
   for (const auto& [name, config] : configs) {
     const Sample a = exact_sample(config, 2, &nets[3], nullptr, kEpisodes, 41);
     const Sample b = lanes_sample(config, 2, &nets[3], nullptr, kEpisodes, 401);
@@ -214,42 +237,41 @@ TEST(KheperaLanes, SameFitnessDistributionsForTheOtherOptions) {
 }
 
 TEST(KheperaLanes, AnEpisodeDependsOnlyOnItsSeedAndControllers) {
-  const nk::SimConfig config;
   const auto nets = networks();
-  for (const std::size_t robots : {std::size_t{1}, std::size_t{2}}) {
-    nk::LaneSimulator lanes(config, robots);
-    // 13 episodes with different controllers and seeds, in one batch.
-    std::vector<nk::LaneDriver> drivers;
-    std::vector<std::uint64_t> seeds;
-    for (std::size_t e = 0; e < 13; ++e) {
-      for (std::size_t i = 0; i < robots; ++i) {
-        drivers.push_back(i == 0 ? nk::LaneDriver::network(nets[e % nets.size()].data())
-                                 : nk::LaneDriver::braitenberg());
+  for (const nk::SimConfig& config : other_configs()) {
+    for (const std::size_t robots : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
+      nk::LaneSimulator lanes(config, robots);
+      // 13 episodes with different controllers and seeds, in one batch; in
+      // slots after the first, networks and vehicles alternate between lanes.
+      std::vector<nk::LaneDriver> drivers;
+      std::vector<std::uint64_t> seeds;
+      for (std::size_t e = 0; e < 13; ++e) {
+        for (std::size_t i = 0; i < robots; ++i) drivers.push_back(mixed_driver(nets, e, i));
+        seeds.push_back(1000 + 7 * e);
       }
-      seeds.push_back(1000 + 7 * e);
+      std::vector<nk::FitnessTerms> together(drivers.size());
+      lanes.run(drivers, seeds, 240, 0.5, together);
+      // Each alone, and the batch reversed: the same terms, bit for bit.
+      for (std::size_t e = 0; e < 13; ++e) {
+        std::vector<nk::FitnessTerms> alone(robots);
+        lanes.run(std::span(drivers).subspan(e * robots, robots), std::span(seeds).subspan(e, 1), 240, 0.5, alone);
+        EXPECT_EQ(alone[0].fitness, together[e * robots].fitness) << robots << " robots, episode " << e;
+        EXPECT_EQ(alone[0].proximity, together[e * robots].proximity) << robots << " robots, episode " << e;
+      }
+      std::vector<nk::LaneDriver> reversed_drivers;
+      std::vector<std::uint64_t> reversed_seeds(seeds.rbegin(), seeds.rend());
+      for (std::size_t e = 13; e-- > 0;) {
+        for (std::size_t i = 0; i < robots; ++i) reversed_drivers.push_back(drivers[e * robots + i]);
+      }
+      std::vector<nk::FitnessTerms> reversed(drivers.size());
+      lanes.run(reversed_drivers, reversed_seeds, 240, 0.5, reversed);
+      for (std::size_t e = 0; e < 13; ++e) {
+        EXPECT_EQ(reversed[(12 - e) * robots].fitness, together[e * robots].fitness)
+            << robots << " robots, episode " << e;
+      }
+      // Different seeds give different episodes.
+      EXPECT_NE(together[0].fitness, together[3 * robots].fitness);
     }
-    std::vector<nk::FitnessTerms> together(drivers.size());
-    lanes.run(drivers, seeds, 240, 0.5, together);
-    // Each alone, and the batch reversed: the same terms, bit for bit.
-    for (std::size_t e = 0; e < 13; ++e) {
-      std::vector<nk::FitnessTerms> alone(robots);
-      lanes.run(std::span(drivers).subspan(e * robots, robots), std::span(seeds).subspan(e, 1), 240, 0.5, alone);
-      EXPECT_EQ(alone[0].fitness, together[e * robots].fitness) << robots << " robots, episode " << e;
-      EXPECT_EQ(alone[0].proximity, together[e * robots].proximity) << robots << " robots, episode " << e;
-    }
-    std::vector<nk::LaneDriver> reversed_drivers;
-    std::vector<std::uint64_t> reversed_seeds(seeds.rbegin(), seeds.rend());
-    for (std::size_t e = 13; e-- > 0;) {
-      for (std::size_t i = 0; i < robots; ++i) reversed_drivers.push_back(drivers[e * robots + i]);
-    }
-    std::vector<nk::FitnessTerms> reversed(drivers.size());
-    lanes.run(reversed_drivers, reversed_seeds, 240, 0.5, reversed);
-    for (std::size_t e = 0; e < 13; ++e) {
-      EXPECT_EQ(reversed[(12 - e) * robots].fitness, together[e * robots].fitness)
-          << robots << " robots, episode " << e;
-    }
-    // Different seeds give different episodes.
-    EXPECT_NE(together[0].fitness, together[3 * robots].fitness);
   }
 }
 
@@ -262,17 +284,12 @@ TEST(KheperaLanes, EveryInstructionSetGivesTheSameResults) {
   if (wider.empty()) GTEST_SKIP() << "this processor runs only the baseline vectors";
   EXPECT_EQ(nk::LaneSimulator::width(nk::LaneIsa::sse2), 4U);
   const auto nets = networks();
-  nk::SimConfig instant;
-  instant.motor_model = nk::MotorModel::instant;
-  for (const nk::SimConfig& config : {nk::SimConfig{}, instant}) {
+  for (const nk::SimConfig& config : other_configs()) {
     for (const std::size_t robots : {std::size_t{1}, std::size_t{2}, std::size_t{4}}) {
       std::vector<nk::LaneDriver> drivers;
       std::vector<std::uint64_t> seeds;
       for (std::size_t e = 0; e < 40; ++e) {
-        for (std::size_t i = 0; i < robots; ++i) {
-          drivers.push_back(i == 1 ? nk::LaneDriver::braitenberg()
-                                   : nk::LaneDriver::network(nets[e % nets.size()].data()));
-        }
+        for (std::size_t i = 0; i < robots; ++i) drivers.push_back(mixed_driver(nets, e, i));
         seeds.push_back(e);
       }
       nk::LaneSimulator lanes(config, robots);
@@ -323,6 +340,35 @@ TEST(KheperaLanes, TermsStayInTheirRanges) {
   EXPECT_EQ(lanes.episodes(), 200U);
 }
 
+TEST(KheperaLanes, WeightsBeyondTheFloatRangeGiveFiniteTerms) {
+  // Finite doubles a float cannot hold, and sums that overflow: the weights
+  // saturate, a NaN command stops the wheel, and the terms stay in range.
+  std::vector<Weights> weights(24);
+  noisebench::Rng rng(9);
+  for (Weights& w : weights) {
+    for (double& v : w) v = rng.uniform(-1.0, 1.0) * (rng.bernoulli(0.5) ? 1e39 : 3e38);
+  }
+  nk::SimConfig instant;
+  instant.motor_model = nk::MotorModel::instant;
+  for (const nk::SimConfig& config : {nk::SimConfig{}, instant}) {
+    nk::LaneSimulator lanes(config, 1);
+    std::vector<nk::LaneDriver> drivers;
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t e = 0; e < weights.size(); ++e) {
+      drivers.push_back(nk::LaneDriver::network(weights[e].data()));
+      seeds.push_back(e);
+    }
+    std::vector<nk::FitnessTerms> out(drivers.size());
+    lanes.run(drivers, seeds, 240, 0.5, out);
+    for (const nk::FitnessTerms& f : out) {
+      EXPECT_TRUE(std::isfinite(f.fitness));
+      EXPECT_GE(f.fitness, 0.0);
+      EXPECT_LE(f.fitness, 1.0);
+      EXPECT_LE(f.speed, 1.0);
+    }
+  }
+}
+
 TEST(KheperaLanes, TheProblemsLanesEngineScoresLikeTheExactOne) {
   // A batch of 60 copies of the avoider, evaluated 25 times on each engine:
   // the same mean fitness within 4.5 standard errors, in every scenario.
@@ -371,4 +417,37 @@ TEST(KheperaLanes, TheProblemRefusesWhatTheLanesEngineCannotRun) {
   nk::SimConfig enki;
   enki.sensor_model = nk::SensorModel::enki;
   EXPECT_THROW(nk::LaneSimulator(enki, 1), std::invalid_argument);
+}
+
+TEST(KheperaLanes, TheEnvironmentChoosesTheInstructionSet) {
+  const auto config_error = [](const char* value) {
+    setenv("NOISEBENCH_LANES_ISA", value, 1);
+    std::string message = "accepted";
+    try {
+      nk::Khepera problem(nlohmann::json{{"engine", "lanes"}});
+    } catch (const noisebench::ConfigError& e) {
+      message = e.what();
+    }
+    unsetenv("NOISEBENCH_LANES_ISA");
+    return message;
+  };
+  EXPECT_EQ(config_error("sse3"), "khepera: NOISEBENCH_LANES_ISA must be best, sse2, avx2 or avx512, got 'sse3'");
+  EXPECT_EQ(config_error("sse2"), "accepted");
+  EXPECT_EQ(config_error(""), "accepted");
+  if (!nk::LaneSimulator::available(nk::LaneIsa::avx512)) {
+    EXPECT_EQ(config_error("avx512"), "khepera: NOISEBENCH_LANES_ISA: this processor does not run avx512");
+  }
+  // The same values whichever set the environment picks.
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(22, 20) * 20.0;
+  std::vector<std::vector<double>> values;
+  for (const char* isa : {"sse2", "best"}) {
+    setenv("NOISEBENCH_LANES_ISA", isa, 1);
+    nk::Khepera problem({{"engine", "lanes"}, {"scenario", 2}});
+    unsetenv("NOISEBENCH_LANES_ISA");
+    noisebench::Rng rng(4);
+    Eigen::VectorXd out(20);
+    problem.evaluate(x, out, rng);
+    values.emplace_back(out.data(), out.data() + out.size());
+  }
+  EXPECT_EQ(values[0], values[1]);
 }

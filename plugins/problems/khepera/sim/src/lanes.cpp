@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -134,6 +136,25 @@ LaneSimulator::LaneSimulator(const SimConfig& config, std::size_t robots)
   const std::string why = unsupported(config);
   if (!why.empty()) throw std::invalid_argument(why);
   scratch_.resize(robots * lanes_detail::kScratchPerRobot);
+  isa_ = isa_from_environment();
+}
+
+LaneIsa LaneSimulator::isa_from_environment() {
+  const char* value = std::getenv("NOISEBENCH_LANES_ISA");
+  if (value == nullptr || *value == '\0') return LaneIsa::best;
+  const std::string v = value;
+  LaneIsa isa = LaneIsa::best;
+  if (v == "sse2") {
+    isa = LaneIsa::sse2;
+  } else if (v == "avx2") {
+    isa = LaneIsa::avx2;
+  } else if (v == "avx512") {
+    isa = LaneIsa::avx512;
+  } else if (v != "best") {
+    throw std::invalid_argument("NOISEBENCH_LANES_ISA must be best, sse2, avx2 or avx512, got '" + v + "'");
+  }
+  if (!available(isa)) throw std::invalid_argument("NOISEBENCH_LANES_ISA: this processor does not run " + v);
+  return isa;
 }
 
 void LaneSimulator::use(LaneIsa isa) {
@@ -173,7 +194,10 @@ void LaneSimulator::run(std::span<const LaneDriver> drivers, std::span<const std
         braitenberg_[i * lanes + lane] = 1.0f;
       } else {
         for (std::size_t w = 0; w < kWeights; ++w) {
-          weights_[(i * kWeights + w) * lanes + lane] = static_cast<float>(d.weights[w]);
+          // Finite doubles beyond the float range saturate (a weight of
+          // 1e39 would round to infinity).
+          const double limit = std::numeric_limits<float>::max();
+          weights_[(i * kWeights + w) * lanes + lane] = static_cast<float>(std::clamp(d.weights[w], -limit, limit));
         }
       }
     }

@@ -9,7 +9,8 @@
 // does not depend on its neighbours, its lane or the vector width; the
 // operations are IEEE single-precision additions, multiplications, divisions
 // and square roots plus xsimd's exp and log, which are written from those
-// (no fused multiply-add: nothing here is compiled with FMA enabled).
+// lane by lane (no fused multiply-add: nothing here is compiled with FMA
+// enabled); sines and cosines are this file's own, for the same reason.
 #pragma once
 
 #include <xsimd/xsimd.hpp>
@@ -86,6 +87,42 @@ struct Kernel {
   using I = xsimd::batch<std::int32_t, A>;
   static constexpr std::size_t W = B::size;
 
+  // sin x and cos x for |x| <= pi/4 by their series, additions and
+  // multiplications only (truncation below x^12 / 12!, under 2e-10).
+  static void quarter_series(B x, B& s, B& c) noexcept {
+    const B x2 = x * x;
+    c = B(1.0f) + x2 * (B(-1.0f / 2) +
+                        x2 * (B(1.0f / 24) + x2 * (B(-1.0f / 720) + x2 * (B(1.0f / 40320) + x2 * B(-1.0f / 3628800)))));
+    s = x * (B(1.0f) +
+             x2 * (B(-1.0f / 6) +
+                   x2 * (B(1.0f / 120) + x2 * (B(-1.0f / 5040) + x2 * (B(1.0f / 362880) + x2 * B(-1.0f / 39916800))))));
+  }
+
+  // (sin, cos) of an angle of q quarter turns more than the one given.
+  static void to_quadrant(I q, B& s, B& c) noexcept {
+    const I k = q & I(3);
+    const B kf = xsimd::to_float(k);
+    const M q1 = kf == B(1.0f), q2 = kf == B(2.0f), q3 = kf == B(3.0f);
+    const B sin_a = xsimd::select(q1, c, xsimd::select(q2, B(0.0f) - s, xsimd::select(q3, B(0.0f) - c, s)));
+    const B cos_a = xsimd::select(q1, B(0.0f) - s, xsimd::select(q2, B(0.0f) - c, xsimd::select(q3, s, c)));
+    s = sin_a;
+    c = cos_a;
+  }
+
+  // sin a and cos a lane by lane for any finite a (xsimd's sincos chooses
+  // its range reduction for the whole vector): a = q pi/2 + x by Cody and
+  // Waite's three-part pi/2, then the series and the quadrant. Angles are
+  // first limited to +-2^20, far beyond any turn of a valid configuration.
+  static void sincos_lanes(B a, B& s, B& c) noexcept {
+    const B limited = xsimd::min(xsimd::max(a, B(-1048576.0f)), B(1048576.0f));
+    const B scaled = limited * B(0.636619772367581f);                                         // 2 / pi
+    const I q = xsimd::to_int(scaled + xsimd::select(scaled >= B(0.0f), B(0.5f), B(-0.5f)));  // nearest
+    const B qf = xsimd::to_float(q);
+    const B x = ((limited - qf * B(1.5703125f)) - qf * B(4.837512969970703125e-4f)) - qf * B(7.54978995489188216e-8f);
+    quarter_series(x, s, c);
+    to_quadrant(q, s, c);
+  }
+
   // xoshiro128+ (Blackman and Vigna), one state per lane, and the spare
   // deviate of each lane's last Box-Muller pair.
   struct Stream {
@@ -130,25 +167,15 @@ struct Kernel {
       const B u1 = B(1.0f) - to_unit(next24(take));
       const U m = next24(take);
       const B r = xsimd::sqrt(B(-2.0f) * xsimd::log(u1));
-      const B quadrant = xsimd::to_float(xsimd::bitwise_cast<I>(m >> 22));
+      const I quadrant = xsimd::bitwise_cast<I>(m >> 22);
       const B f = xsimd::to_float(xsimd::bitwise_cast<I>(m & U(0x3FFFFFu))) * B(1.0f / 4194304.0f);  // 2^22
       constexpr float kQuarter = 0.785398163397448f;                                                 // pi / 4
-      const B x = f * B(2.0f * kQuarter) - B(kQuarter);                                              // in [-pi/4, pi/4)
-      // Truncation below x^12 / 12! (< 2e-10 for |x| <= pi/4).
-      const B x2 = x * x;
-      const B cx =
-          B(1.0f) + x2 * (B(-1.0f / 2) + x2 * (B(1.0f / 24) + x2 * (B(-1.0f / 720) +
-                                                                    x2 * (B(1.0f / 40320) + x2 * B(-1.0f / 3628800)))));
-      const B sx =
-          x * (B(1.0f) +
-               x2 * (B(-1.0f / 6) + x2 * (B(1.0f / 120) + x2 * (B(-1.0f / 5040) +
-                                                                x2 * (B(1.0f / 362880) + x2 * B(-1.0f / 39916800))))));
+      B sx, cx;
+      quarter_series(f * B(2.0f * kQuarter) - B(kQuarter), sx, cx);  // at x in [-pi/4, pi/4)
       // The angle within its quadrant is x + pi/4.
       constexpr float kHalfRoot2 = 0.707106781186548f;
-      const B c = (cx - sx) * B(kHalfRoot2), s = (cx + sx) * B(kHalfRoot2);
-      const M q1 = quadrant == B(1.0f), q2 = quadrant == B(2.0f), q3 = quadrant == B(3.0f);
-      const B cos_a = xsimd::select(q1, B(0.0f) - s, xsimd::select(q2, B(0.0f) - c, xsimd::select(q3, s, c)));
-      const B sin_a = xsimd::select(q1, c, xsimd::select(q2, B(0.0f) - s, xsimd::select(q3, B(0.0f) - c, s)));
+      B sin_a = (cx + sx) * B(kHalfRoot2), cos_a = (cx - sx) * B(kHalfRoot2);
+      to_quadrant(quadrant, sin_a, cos_a);
       first = r * cos_a;
       second = r * sin_a;
     }
@@ -289,8 +316,11 @@ struct Kernel {
       const B yr = sigmoid(activation(w + 11 * job.lanes, job.lanes, b.read, b.yr, b.yl));
       b.yl = yl;
       b.yr = yr;
-      cl = B(2.0f) * yl - B(1.0f);
-      cr = B(2.0f) * yr - B(1.0f);
+      // Weights near the float limit can overflow a sum to inf - inf = NaN:
+      // a NaN command stops the wheel, as the exact engine's clamp does.
+      const B l = B(2.0f) * yl - B(1.0f), r = B(2.0f) * yr - B(1.0f);
+      cl = xsimd::select(xsimd::isnan(l), B(0.0f), l);
+      cr = xsimd::select(xsimd::isnan(r), B(0.0f), r);
     }
     if (any_vehicle) {
       B left(0.0f), right(0.0f);
@@ -351,9 +381,7 @@ struct Kernel {
       b.qx = B(1.0f) + a2 * (B(-1.0f / 2) + a2 * (B(1.0f / 24) + a2 * B(-1.0f / 720)));
       b.qy = a * (B(1.0f) + a2 * (B(-1.0f / 6) + a2 * (B(1.0f / 120) + a2 * B(-1.0f / 5040))));
     } else {
-      const auto sc = xsimd::sincos(a);
-      b.qx = sc.second;
-      b.qy = sc.first;
+      sincos_lanes(a, b.qy, b.qx);
     }
     b.tx = rotx(b.qx, b.qy, b.qx, b.qy);
     b.ty = roty(b.qx, b.qy, b.qx, b.qy);

@@ -35,7 +35,8 @@
 ///     robot several particles, which it knows). docs/swarm-learning.md.
 ///
 /// Evaluate is allocation-free: the simulator and controllers are sized when
-/// the problem is built. One problem object is used by one thread at a time.
+/// the problem is built, the lanes engine's batch buffers by the largest
+/// batch so far. One problem object is used by one thread at a time.
 ///
 /// Example:
 ///   Khepera problem({{"scenario", 3}, {"robots", 2}});

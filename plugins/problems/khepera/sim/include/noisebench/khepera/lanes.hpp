@@ -3,7 +3,8 @@
 ///
 /// LaneSimulator runs a batch of episodes of the model of simulator.hpp side
 /// by side, one episode per SIMD lane (4 with SSE2, 8 with AVX2, 16 with
-/// AVX-512, chosen at run time), each with its own random stream. It is the `khepera` problem's
+/// AVX-512, the widest the processor runs unless NOISEBENCH_LANES_ISA says
+/// otherwise), each with its own random stream. It is the `khepera` problem's
 /// `engine: "lanes"` (docs/khepera.md, "Engines"). The model is the same:
 /// arena, sensors, motors, slip, collisions, controllers and fitness follow
 /// docs/khepera.md; what differs is
@@ -12,11 +13,11 @@
 ///   precision too, the fitness is formed from them in double;
 /// - one random stream per episode (xoshiro128+ seeded from the episode's
 ///   seed), where the exact engine draws every episode of a batch from one
-///   stream; sensor noise comes from Marsaglia's polar method on that stream;
+///   stream; sensor noise comes from the Box-Muller method on that stream;
 /// - no shortcut paths: every lane takes the same sub-steps, the results of
 ///   the exact engine's closed-form free motion are reached step by step.
 /// So its episodes are not those of Simulator for the same seed, but they
-/// follow the same distribution (tests/plugins/khepera_lanes_test.cpp checks
+/// follow the same distribution (tests/plugins/problems/khepera/lanes_test.cpp checks
 /// the fitness distributions of fixed controllers against Simulator's).
 ///
 /// An episode's result depends only on its seed and its controllers: not on
@@ -80,6 +81,11 @@ class LaneSimulator {
   /// Uses `isa` from now on (tests, benchmarks). Throws std::invalid_argument
   /// if this processor does not run it.
   void use(LaneIsa isa);
+  /// The instruction set the environment variable NOISEBENCH_LANES_ISA asks
+  /// for (best, sse2, avx2, avx512; unset or empty: best), which every new
+  /// LaneSimulator uses. Throws std::invalid_argument for another value or
+  /// one this processor does not run.
+  static LaneIsa isa_from_environment();
 
   std::size_t robot_count() const noexcept { return robots_; }
   const SimConfig& config() const noexcept { return config_; }
