@@ -147,6 +147,7 @@ RunOutput execute_run(const Matrix& matrix, const Cell& cell, int run, const Reg
     rec.assessment = a.method;
     rec.recommendation.assign(result.recommendation.data(),
                               result.recommendation.data() + result.recommendation.size());
+    if (a.method == "reevaluate") rec.selected.assign(a.selected.data(), a.selected.data() + a.selected.size());
   } catch (const std::exception& e) {
     rec.status = "failed";
     rec.error = e.what();

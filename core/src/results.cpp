@@ -158,12 +158,13 @@ std::optional<std::string> check_fields(const json& j) {
       return fmt::format("{} must be a number or null, got {}", key, show_value(j.at(key)));
     }
   }
-  if (j.contains("recommendation")) {
-    const json& r = j.at("recommendation");
-    if (!r.is_array()) return fmt::format("recommendation must be an array of numbers, got {}", show_value(r));
+  for (const char* key : {"recommendation", "selected"}) {
+    if (!j.contains(key)) continue;
+    const json& r = j.at(key);
+    if (!r.is_array()) return fmt::format("{} must be an array of numbers, got {}", key, show_value(r));
     for (const auto& v : r) {
       if (!v.is_number() && !v.is_null()) {
-        return fmt::format("recommendation must be an array of numbers, got an element {}", show_value(v));
+        return fmt::format("{} must be an array of numbers, got an element {}", key, show_value(v));
       }
     }
   }
@@ -426,6 +427,7 @@ json RunRecord::to_json() const {
          {"assessment", assessment},
          {"trace", trace},
          {"wall_s", wall_s}};
+  if (!selected.empty()) j["selected"] = selected;
   if (!error.empty()) j["error"] = error;
   if (!message.empty()) j["message"] = message;
   return j;
@@ -450,6 +452,9 @@ RunRecord RunRecord::from_json(const json& j) {
   }
   if (j.contains("recommendation") && j.at("recommendation").is_array()) {
     for (const auto& v : j.at("recommendation")) r.recommendation.push_back(v.is_null() ? NAN : v.get<double>());
+  }
+  if (j.contains("selected") && j.at("selected").is_array()) {
+    for (const auto& v : j.at("selected")) r.selected.push_back(v.is_null() ? NAN : v.get<double>());
   }
   r.assessment = j.value("assessment", "");
   r.trace = j.value("trace", "");

@@ -219,11 +219,12 @@ void add_bench(CLI::App& app, Parsed& p) {
 
 void add_replay(CLI::App& app, Parsed& p) {
   ReplayOptions& o = p.replay;
-  auto* cmd = app.add_subcommand("replay", "re-play one evaluation of a run's recommendation and record it");
+  auto* cmd = app.add_subcommand("replay",
+                                 "re-play one evaluation of a run's assessed point (or recommendation) and record it");
   cmd->add_option("results", o.results, "results directory written by noisebench run")->required();
   cmd->add_option("--cell", o.cell, "cell index (cells.json)")->required()->check(whole_at_least(0));
   cmd->add_option("--run", o.run, "run index")->required()->check(whole_at_least(0));
-  cmd->add_option("--x", o.x, "replay this point instead of the run's recommendation")->delimiter(',');
+  cmd->add_option("--x", o.x, "replay this point instead of the run's own")->delimiter(',');
   cmd->add_option("--seed", o.seed, "seed of the replayed evaluation (default 0)")->check(whole_at_least(0));
   cmd->add_option("-o,--out", o.out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)")
       ->check(non_empty_path());

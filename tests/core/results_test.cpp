@@ -62,6 +62,11 @@ TEST(RunRecord, RoundTripsThroughJsonWithTheContractFields) {
   EXPECT_EQ(*back.population_mean, 2.5);
   EXPECT_EQ(back.recommendation, (std::vector<double>{0.25, -1}));
   EXPECT_EQ(back.error, "boom");
+  // `selected` only where the assessment chose a population member.
+  EXPECT_FALSE(j.contains("selected"));
+  EXPECT_TRUE(back.selected.empty());
+  r.selected = {0.5, 2};
+  EXPECT_EQ(RunRecord::from_json(r.to_json()).selected, (std::vector<double>{0.5, 2}));
 }
 
 TEST(ResultsStore, WritesTheLayoutAndRefusesToOverwrite) {
@@ -222,6 +227,11 @@ TEST(StoreReader, RecordsOutsideTheMatrixOrConflictingAreRefused) {
       {with([](json& j) { j["problem"] = "other"; }), "problem must be \"sphere\" (cell 0's label), got \"other\""},
       {with([](json& j) { j["seed"] = 12345; }), "seed must be "},
       {with([](json& j) { j["trace"] = "../../etc/passwd"; }), "trace must be a path inside the store"},
+      {with([](json& j) { j["selected"] = "best"; }), "selected must be an array of numbers, got \"best\""},
+      {with([](json& j) {
+         j["selected"] = json::array({1, "x"});
+       }),
+       "selected must be an array of numbers, got an element \"x\""},
   };
   for (const auto& [line, reason] : cases) {
     test::write_file(dir / "runs.jsonl", joined({good[0], good[1], line}));

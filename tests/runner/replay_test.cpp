@@ -26,6 +26,18 @@ TEST(Replay, WritesTheTrajectoryOfARunsRecommendation) {
   r = test::noisebench("replay '" + out + "' --cell 0 --run 0 --out '" + (dir / "again.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_EQ(test::read_file(dir / "again.json"), test::read_file(file));
+  // The record names the controller its assessed value belongs to, and the
+  // replay drives that one (here made recognisable in the store).
+  json line = json::parse(test::read_file(dir / "out" / "runs.jsonl"));
+  ASSERT_TRUE(line.contains("selected"));
+  EXPECT_EQ(line.at("selected").size(), 22u);
+  EXPECT_EQ(j.at("robots").at(0).at("weights"), line.at("selected"));
+  line["selected"] = std::vector<double>(22, 0.5);
+  test::write_file(dir / "out" / "runs.jsonl", line.dump() + "\n");
+  r = test::noisebench("replay '" + out + "' --cell 0 --run 0 --out '" + (dir / "chosen.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(json::parse(test::read_file(dir / "chosen.json")).at("robots").at(0).at("weights"),
+            json(std::vector<double>(22, 0.5)));
   r = test::noisebench("replay '" + out + "' --cell 3 --run 0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "noisebench: error: replay: --cell must be < 1, got 3\n");

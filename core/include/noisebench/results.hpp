@@ -70,6 +70,10 @@ struct RunRecord {
   double believed = 0.0;                  ///< the optimizer's own value for its recommendation
   std::optional<double> population_mean;  ///< mean believed value of the final population
   std::vector<double> recommendation;
+  /// assessment "reevaluate": the population member the assessment selected
+  /// by re-evaluation, whose final re-evaluations `value` averages (it may
+  /// differ from the recommendation); empty otherwise.
+  std::vector<double> selected;
   std::string assessment;  ///< "true_value" | "reevaluate"
   std::string trace;       ///< path of the trace, relative to the store
   double wall_s = 0.0;

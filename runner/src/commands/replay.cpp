@@ -1,8 +1,7 @@
-// noisebench replay: re-plays one evaluation of a run's recommendation (or a
-// given point) on the run's problem and writes what the problem records of it
-// (for the robot task: the trajectory, sensor readings and wheel speeds per
-// step). The file lands in RESULTS/trajectories/, where `noisebench report`
-// draws it in the arena.
+// noisebench replay: re-plays one evaluation of a run's assessed point (its
+// `selected` field, else its recommendation; or a given point) on the run's problem and writes what the problem records
+// of it (for the robot task: the trajectory, sensor readings and wheel speeds per step). The file lands in
+// RESULTS/trajectories/, where `noisebench report` draws it in the arena.
 #include "commands/replay.hpp"
 #include "commands/commands.hpp"
 
@@ -81,7 +80,9 @@ int replay_command(const ReplayOptions& o, const Globals& g) {
   std::vector<double> x = o.x;
   if (x.empty()) {
     for (const auto& r : ResultsStore::read_runs(dir, {o.skip_bad, nullptr})) {
-      if (r.cell == o.cell && r.run == o.run) x = r.recommendation;
+      // The controller the run's assessed value belongs to, where the
+      // assessment selected one; else the recommendation.
+      if (r.cell == o.cell && r.run == o.run) x = r.selected.empty() ? r.recommendation : r.selected;
     }
     if (x.empty()) {
       throw ConfigError(

@@ -77,6 +77,7 @@ int conclude(const RunOptions& o, const Globals& g, const Registry& registry, co
   for (auto& r : runs) {
     any_failed = any_failed || r.status != "ok";
     r.recommendation = {};
+    r.selected = {};
   }
   std::cout << reports::summary_table(reports::summarize(ResultsStore::read_cells(out), runs));
   runs = {};
