@@ -9,42 +9,21 @@
 #include <cstddef>
 #include <string>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define GA_COUNT_ALLOCATIONS 1
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-#endif
+#include "count_allocations.hpp"
 
 namespace {
 
 using nlohmann::json;
 
-#ifdef GA_COUNT_ALLOCATIONS
+#ifdef NOISEBENCH_COUNT_ALLOCATIONS
 class CountingObserver final : public noisebench::Observer {
  public:
   void on_iteration(const noisebench::IterationReport& r) noexcept override {
     if (r.iteration == 1) {
-      g_allocations = 0;
-      g_counting = true;
+      noisebench::test::g_allocations = 0;
+      noisebench::test::g_counting = true;
     } else if (r.iteration == 100) {
-      g_counting = false;
+      noisebench::test::g_counting = false;
       reached = true;
     }
   }
@@ -53,7 +32,7 @@ class CountingObserver final : public noisebench::Observer {
 #endif
 
 TEST(GaAllocation, GenerationsAllocateNothing) {
-#ifndef GA_COUNT_ALLOCATIONS
+#ifndef NOISEBENCH_COUNT_ALLOCATIONS
   GTEST_SKIP() << "malloc interposition needs glibc without sanitizers";
 #else
   const auto& reg = ga_test::registry();
@@ -77,9 +56,9 @@ TEST(GaAllocation, GenerationsAllocateNothing) {
           CountingObserver observer;
           noisebench::RunContext ctx{init, algorithm, observer};
           opt->run(objective, ctx);
-          g_counting = false;
+          noisebench::test::g_counting = false;
           ASSERT_TRUE(observer.reached);
-          EXPECT_EQ(g_allocations, 0);
+          EXPECT_EQ(noisebench::test::g_allocations, 0);
         }
       }
     }

@@ -10,33 +10,12 @@
 
 #include <cstddef>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define BBOB_COUNT_ALLOCATIONS 1
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, n);
-}
-#endif
+#include "count_allocations.hpp"
 
 namespace {
 
 TEST(BbobAllocations, ABatchAllocatesNothing) {
-#ifndef BBOB_COUNT_ALLOCATIONS
+#ifndef NOISEBENCH_COUNT_ALLOCATIONS
   GTEST_SKIP() << "allocation counting needs glibc without sanitizers";
 #else
   std::vector<int> ids;
@@ -49,12 +28,12 @@ TEST(BbobAllocations, ABatchAllocatesNothing) {
       auto p = noisebench::test::bundled().make_problem(id > 100 ? "bbob_noisy" : "bbob",
                                                         {{"function", id}, {"dimension", d}});
       noisebench::Rng rng(3);
-      g_allocations = 0;
-      g_counting = true;
+      noisebench::test::g_allocations = 0;
+      noisebench::test::g_counting = true;
       p->evaluate(x, out, rng);
       p->evaluate_true(x, out);
-      g_counting = false;
-      EXPECT_EQ(g_allocations, 0) << "f" << id << " d" << d;
+      noisebench::test::g_counting = false;
+      EXPECT_EQ(noisebench::test::g_allocations, 0) << "f" << id << " d" << d;
       EXPECT_TRUE(out.allFinite()) << "f" << id << " d" << d;
     }
   }

@@ -164,6 +164,16 @@ void expect_same_distribution(const Sample& a, const Sample& b, const std::strin
 
 constexpr int kEpisodes = 1500;
 
+// kEpisodes on each engine, streams seeded with `seed` and seed + 1000, in
+// the same distribution; returns the lanes engine's sample.
+Sample compare_engines(const nk::SimConfig& config, std::size_t robots, const Weights* learner, const Weights* others,
+                       std::uint64_t seed, const std::string& what) {
+  const Sample a = exact_sample(config, robots, learner, others, kEpisodes, seed);
+  Sample b = lanes_sample(config, robots, learner, others, kEpisodes, seed + 1000);
+  expect_same_distribution(a, b, what);
+  return b;
+}
+
 // The default and configurations that take the other paths of the loop:
 // instant motors, the per-step fitness, a square arena with 3 sub-steps, and
 // a narrow wheel base whose turns are too large for the short series.
@@ -190,14 +200,10 @@ TEST(KheperaLanes, SameFitnessDistributionsAsTheExactEngineAlone) {
   const nk::SimConfig config;
   const auto nets = networks();
   for (std::size_t k = 0; k < nets.size(); ++k) {
-    const Sample a = exact_sample(config, 1, &nets[k], nullptr, kEpisodes, 11 + k);
-    const Sample b = lanes_sample(config, 1, &nets[k], nullptr, kEpisodes, 101 + k);
-    expect_same_distribution(a, b, "scenario 1, network " + std::to_string(k));
+    compare_engines(config, 1, &nets[k], nullptr, 11 + k, "scenario 1, network " + std::to_string(k));
   }
-  const Sample a = exact_sample(config, 1, nullptr, nullptr, kEpisodes, 5);
-  const Sample b = lanes_sample(config, 1, nullptr, nullptr, kEpisodes, 6);
-  expect_same_distribution(a, b, "scenario 1, Braitenberg vehicle");
-  // The avoider does avoid: a check that the comparison is about real behaviour.
+  const Sample b = compare_engines(config, 1, nullptr, nullptr, 5, "scenario 1, Braitenberg vehicle");
+  // The vehicle does avoid the walls: the engines agree on real behaviour.
   EXPECT_GT(mean(b.fitness), 0.3);
 }
 
@@ -206,14 +212,10 @@ TEST(KheperaLanes, SameFitnessDistributionsWithOtherRobots) {
   const auto nets = networks();
   for (std::size_t k = 0; k < nets.size(); ++k) {
     // Scenario 2: the learner and a Braitenberg vehicle.
-    const Sample a = exact_sample(config, 2, &nets[k], nullptr, kEpisodes, 21 + k);
-    const Sample b = lanes_sample(config, 2, &nets[k], nullptr, kEpisodes, 201 + k);
-    expect_same_distribution(a, b, "scenario 2, network " + std::to_string(k));
+    compare_engines(config, 2, &nets[k], nullptr, 21 + k, "scenario 2, network " + std::to_string(k));
   }
-  // Scenario 3: four robots with the same network, in a crowded arena.
-  const Sample a = exact_sample(config, 4, &nets[3], &nets[3], kEpisodes, 31);
-  const Sample b = lanes_sample(config, 4, &nets[3], &nets[3], kEpisodes, 301);
-  expect_same_distribution(a, b, "four robots, the avoider");
+  // Four robots with the same network, in a crowded arena.
+  compare_engines(config, 4, &nets[3], &nets[3], 31, "four robots, the avoider");
 }
 
 TEST(KheperaLanes, SameFitnessDistributionsForTheOtherOptions) {
@@ -229,11 +231,7 @@ TEST(KheperaLanes, SameFitnessDistributionsForTheOtherOptions) {
   narrow.wheel_base = 0.005;
   const std::array<std::pair<const char*, nk::SimConfig>, 4> configs{
       {{"instant", instant}, {"per_step", per_step}, {"square, 3 sub-steps", square}, {"wheel base 5 mm", narrow}}};
-  for (const auto& [name, config] : configs) {
-    const Sample a = exact_sample(config, 2, &nets[3], nullptr, kEpisodes, 41);
-    const Sample b = lanes_sample(config, 2, &nets[3], nullptr, kEpisodes, 401);
-    expect_same_distribution(a, b, name);
-  }
+  for (const auto& [name, config] : configs) compare_engines(config, 2, &nets[3], nullptr, 41, name);
 }
 
 TEST(KheperaLanes, AnEpisodeDependsOnlyOnItsSeedAndControllers) {
