@@ -197,19 +197,23 @@ KheperaSettings KheperaSettings::from_json(const json& given) {
 
 Khepera::Khepera(const json& params)
     : settings_(KheperaSettings::from_json(params)), sim_(settings_.sim, episode_robots(settings_)) {
-  if (settings_.obstacle_braitenberg) {
-    obstacle_ = std::make_unique<BraitenbergController>();
-  } else {
-    auto fixed = std::make_unique<NeuralController>(settings_.initial_output);
-    fixed->set_weights(settings_.obstacle_weights.data());
-    obstacle_ = std::move(fixed);
-  }
   const std::size_t n = sim_.robot_count();
+  // One obstacle or filler controller per slot: a network filler has a
+  // recurrent state of its own in each robot it drives.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (settings_.obstacle_braitenberg) {
+      obstacles_.push_back(std::make_unique<BraitenbergController>());
+    } else {
+      auto fixed = std::make_unique<NeuralController>(settings_.initial_output);
+      fixed->set_weights(settings_.obstacle_weights.data());
+      obstacles_.push_back(std::move(fixed));
+    }
+  }
   learners_.assign(n, NeuralController(settings_.initial_output));
   drivers_.assign(n, nullptr);
   terms_.assign(n, FitnessTerms{});
   for (std::size_t i = 0; i < n; ++i) drivers_[i] = &learners_[i];
-  if (settings_.scenario == 2) drivers_[1] = obstacle_.get();
+  if (settings_.scenario == 2) drivers_[1] = obstacles_[1].get();
   if (settings_.lanes) {
     try {
       lanes_ = std::make_unique<LaneSimulator>(settings_.sim, n);
@@ -235,7 +239,7 @@ void Khepera::load(std::size_t slot, const double* weights) noexcept {
   drivers_[slot] = &learners_[slot];
 }
 
-void Khepera::use_filler(std::size_t slot) noexcept { drivers_[slot] = obstacle_.get(); }
+void Khepera::use_filler(std::size_t slot) noexcept { drivers_[slot] = obstacles_[slot].get(); }
 
 void Khepera::evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) {
   if (x.rows() != kDimension) {

@@ -138,6 +138,33 @@ TEST(KheperaProblem, FixedObstacleControllerVector) {
   for (Eigen::Index c = 0; c < v.size(); ++c) EXPECT_TRUE(v[c] >= 0.0 && v[c] <= 1.0);
 }
 
+TEST(KheperaProblem, EachFillerRobotHasItsOwnNetwork) {
+  // Scenario 3 with four robots and one candidate: three fillers driven by
+  // a recurrent network. Each must keep its own previous outputs: the
+  // episode equals one simulated with three separate controllers.
+  std::vector<double> w(22, 0.0);
+  w[0] = 3.0;
+  w[8] = 1.0;
+  w[9] = 4.0;  // strong self weights: the state matters
+  w[10] = -3.0;
+  w[19] = -1.0;
+  w[20] = 4.0;
+  w[21] = 2.0;
+  const Eigen::MatrixXd x = random_candidates(1, 5);
+  nk::Khepera p({{"scenario", 3}, {"robots", 4}, {"obstacle_controller", w}});
+  const Eigen::VectorXd v = evaluate(p, x, 8);
+
+  nk::Simulator sim(p.settings().sim, 4);
+  std::vector<nk::NeuralController> nets(4, nk::NeuralController(p.settings().initial_output));
+  nets[0].set_weights(x.col(0).data());
+  for (std::size_t i = 1; i < 4; ++i) nets[i].set_weights(w.data());
+  std::vector<nk::Controller*> drivers{&nets[0], &nets[1], &nets[2], &nets[3]};
+  std::vector<nk::FitnessTerms> terms(4);
+  noisebench::Rng rng(8);
+  sim.run_episode(drivers, p.settings().steps, rng, terms);
+  EXPECT_EQ(v[0], terms[0].fitness);
+}
+
 TEST(KheperaProblem, RejectsInvalidParameters) {
   EXPECT_EQ(rejection({{"scenario", 3}, {"robots", 1}}), "khepera: robots must be >= 2 in scenario 3, got 1");
   EXPECT_EQ(rejection({{"scenario", 4}}), "khepera: scenario must be 1, 2, 3 or \"swarm\", got 4");

@@ -173,9 +173,9 @@ class Khepera final : public Problem {
 
   KheperaSettings settings_;
   Simulator sim_;
-  std::unique_ptr<Controller> obstacle_;    // scenario 2 obstacle / scenario 3 filler
-  std::vector<NeuralController> learners_;  // one per robot slot
-  std::vector<Controller*> drivers_;        // what drives each robot this episode
+  std::vector<std::unique_ptr<Controller>> obstacles_;  // per slot: scenario 2 obstacle / scenario 3 filler
+  std::vector<NeuralController> learners_;              // one per robot slot
+  std::vector<Controller*> drivers_;                    // what drives each robot this episode
   std::vector<FitnessTerms> terms_;
   // engine "lanes": the engine and one batch's drivers, seeds and results.
   std::unique_ptr<LaneSimulator> lanes_;
