@@ -136,8 +136,13 @@ LaneSimulator::LaneSimulator(const SimConfig& config, std::size_t robots)
   const std::string why = unsupported(config);
   if (!why.empty()) throw std::invalid_argument(why);
   scratch_.resize(robots * lanes_detail::kScratchPerRobot);
+  constants_ = std::make_unique<const Constants>(constants(config_));
   isa_ = isa_from_environment();
 }
+
+LaneSimulator::~LaneSimulator() = default;
+LaneSimulator::LaneSimulator(LaneSimulator&&) noexcept = default;
+LaneSimulator& LaneSimulator::operator=(LaneSimulator&&) noexcept = default;
 
 LaneIsa LaneSimulator::isa_from_environment() {
   const char* value = std::getenv("NOISEBENCH_LANES_ISA");
@@ -209,13 +214,12 @@ void LaneSimulator::run(std::span<const LaneDriver> drivers, std::span<const std
     if ((words[0] | words[1] | words[2] | words[3]) == 0) words[0] = 1;
     for (std::size_t q = 0; q < 4; ++q) streams_[q * lanes + lane] = words[q];
   }
-  Constants k = constants(config_);
-  k.initial_output = static_cast<float>(initial_output);
   Job job;
-  job.k = &k;
+  job.k = constants_.get();
   job.robots = n;
   job.lanes = lanes;
   job.steps = steps;
+  job.initial_output = static_cast<float>(initial_output);
   job.poses = poses_.data();
   job.weights = weights_.data();
   job.vehicle = braitenberg_.data();

@@ -1,6 +1,6 @@
 // The episode loop of LaneSimulator (lanes.hpp), written once over xsimd
 // batches and compiled once per instruction set (lanes_sse2.cpp,
-// lanes_avx2.cpp). Private to the simulator library.
+// lanes_avx2.cpp, lanes_avx512.cpp). Private to the simulator library.
 //
 // Every lane is one episode. Whatever a lane computes depends only on its own
 // values: work is skipped only when no lane of the vector needs it, and where
@@ -54,7 +54,6 @@ struct Constants {
   float dt = 0.032f;
   float half_turn_rate = 0.0f;
   float ramp = 1.0f, inv_ramp = 1.0f;
-  float initial_output = 0.5f;
   bool instant = false;   // MotorModel::instant
   bool per_step = false;  // FitnessVariant::per_step
   bool series = true;     // every half turn is below 0.25 rad: the series, not sincos
@@ -66,6 +65,7 @@ struct Job {
   std::size_t robots = 1;
   std::size_t lanes = 0;
   int steps = 0;
+  float initial_output = 0.5f;             // every network's previous outputs at the start
   const float* poses = nullptr;            // [(q * robots + i) * lanes + lane], q: x, y, cos, sin
   const float* weights = nullptr;          // [(i * kWeights + w) * lanes + lane]
   const float* vehicle = nullptr;          // [i * lanes + lane]: 1 where a Braitenberg vehicle drives, else 0
@@ -305,10 +305,9 @@ struct Kernel {
 
   static B sigmoid(B a) noexcept { return B(1.0f) / (B(1.0f) + xsimd::exp(B(0.0f) - a)); }
 
-  static void act(const Constants& k, const Job& job, std::size_t first, std::size_t i, Robot& b, B& cl,
-                  B& cr) noexcept {
-    cl = B(0.0f);
-    cr = B(0.0f);
+  // The step's commands b.cl, b.cr of robot i.
+  static void act(const Constants& k, const Job& job, std::size_t first, std::size_t i, Robot& b) noexcept {
+    B cl(0.0f), cr(0.0f);
     const bool any_vehicle = xsimd::any(b.vehicle);
     if (!xsimd::all(b.vehicle)) {
       const float* w = job.weights + i * kWeights * job.lanes + first;
@@ -332,6 +331,8 @@ struct Kernel {
       cl = xsimd::select(b.vehicle, clamp(left, B(-1.0f), B(1.0f)), cl);
       cr = xsimd::select(b.vehicle, clamp(right, B(-1.0f), B(1.0f)), cr);
     }
+    b.cl = cl;
+    b.cr = cr;
   }
 
   static void accumulate(const Constants& k, Robot& b, B left, B right) noexcept {
@@ -358,11 +359,12 @@ struct Kernel {
     return mean;
   }
 
-  static void drive(const Constants& k, Robot& b, B cl, B cr, Stream& rng) noexcept {
-    B mean_l = cl, mean_r = cr;
+  // The motor model and slip for the step's commands: the speeds, advance and turns.
+  static void drive(const Constants& k, Robot& b, Stream& rng) noexcept {
+    B mean_l = b.cl, mean_r = b.cr;
     if (!k.instant) {
-      mean_l = ramp(k, b.ml, cl);
-      mean_r = ramp(k, b.mr, cr);
+      mean_l = ramp(k, b.ml, b.cl);
+      mean_r = ramp(k, b.mr, b.cr);
     }
     B slip_l(1.0f), slip_r(1.0f);
     if (k.slip > 0.0f) {
@@ -511,7 +513,7 @@ struct Kernel {
         b.hx = load(job.poses + (2 * n + i) * L);
         b.hy = load(job.poses + (3 * n + i) * L);
         b.ml = b.mr = B(0.0f);
-        b.yl = b.yr = B(k.initial_output);
+        b.yl = b.yr = B(job.initial_output);
         b.sum_speed = b.sum_turn = b.sum_step = B(0.0f);
         for (B& v : b.sum_read) v = B(0.0f);
         for (B& v : b.read) v = B(0.0f);
@@ -528,10 +530,10 @@ struct Kernel {
         }
         for (std::size_t i = 0; i < n; ++i) {
           Robot& b = bodies[i];
-          act(k, job, first, i, b, b.cl, b.cr);
+          act(k, job, first, i, b);
           if (k.instant) accumulate(k, b, b.cl, b.cr);
         }
-        for (Robot& b : bodies) drive(k, b, b.cl, b.cr, rng);
+        for (Robot& b : bodies) drive(k, b, rng);
         move(k, bodies);
         if (!k.instant) {
           for (Robot& b : bodies) {

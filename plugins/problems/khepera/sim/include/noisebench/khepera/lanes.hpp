@@ -41,6 +41,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -63,11 +64,18 @@ enum class LaneIsa {
   avx512,  ///< 16 lanes; only where the processor has AVX-512F
 };
 
+namespace lanes_detail {
+struct Constants;
+}  // namespace lanes_detail
+
 class LaneSimulator {
  public:
   /// Throws std::invalid_argument like Simulator for a bad config or robot
   /// count, and for a configuration supports() refuses.
   LaneSimulator(const SimConfig& config, std::size_t robots);
+  ~LaneSimulator();
+  LaneSimulator(LaneSimulator&&) noexcept;
+  LaneSimulator& operator=(LaneSimulator&&) noexcept;
 
   /// Whether `config` can run here: "" when it can, else the reason.
   static std::string unsupported(const SimConfig& config);
@@ -105,6 +113,7 @@ class LaneSimulator {
   std::size_t robots_;
   LaneIsa isa_ = LaneIsa::best;
   Simulator placer_;  // place_randomly, with its rules, for each episode's start
+  std::unique_ptr<const lanes_detail::Constants> constants_;  // config_ in single precision
   // Buffers of the last batch (structure of arrays, reused).
   std::vector<float> poses_, weights_, braitenberg_, sums_;
   std::vector<std::uint32_t> streams_;
