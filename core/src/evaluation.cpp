@@ -32,7 +32,8 @@ void NoiseStack::apply(const CandidatesRef& x, ValuesRef values, Rng& rng) {
   for (auto& layer : layers_) {
     layer.model->apply(x, values, rng);
     // The message is built only on failure: this runs for every batch.
-    if (!values.allFinite()) detail::throw_not_finite(values, "noise '" + layer.label + "'");
+    if (!all_finite(values)) [[unlikely]]
+      detail::throw_not_finite(values, "noise '" + layer.label + "'");
   }
 }
 

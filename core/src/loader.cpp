@@ -107,10 +107,12 @@ class HostProblem final : public Problem {
     return out;
   }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) override {
-    if (auto st = port_->evaluate(x, out, rng); !st.ok()) call_failed(binding_, "evaluate", st);
+    if (port_->evaluate(x, out, rng) != ErrorCode::none) [[unlikely]]
+      call_failed(binding_, "evaluate", port_->failure());
   }
   void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
-    if (auto st = port_->evaluate_true(x, out); !st.ok()) call_failed(binding_, "evaluate_true", st);
+    if (port_->evaluate_true(x, out) != ErrorCode::none) [[unlikely]]
+      call_failed(binding_, "evaluate_true", port_->failure());
   }
   void record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) override {
     if (auto st = port_->record(x, rng, path); !st.ok()) call_failed(binding_, "record", st);
@@ -134,7 +136,8 @@ class HostNoise final : public NoiseModel {
     if (auto st = port_->bind(problem); !st.ok()) refused(binding_, st);
   }
   void apply(const CandidatesRef& x, ValuesRef values, Rng& rng) override {
-    if (auto st = port_->apply(x, values, rng); !st.ok()) call_failed(binding_, "apply", st);
+    if (port_->apply(x, values, rng) != ErrorCode::none) [[unlikely]]
+      call_failed(binding_, "apply", port_->failure());
   }
 
  private:

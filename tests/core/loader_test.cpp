@@ -275,6 +275,42 @@ TEST(LoaderErrors, EvaluateAndRunKeepTheKindWithOnePrefix) {
   EXPECT_EQ(caught<EvaluationError>(evaluate("other")),
             "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as other");
 
+  // evaluate_true crosses the boundary the same way.
+  const auto evaluate_true = [&](const char* kind) {
+    auto p = reg.make_problem("error_kinds_problem", throwing(kind, "evaluate_true"));
+    return [p = std::shared_ptr<Problem>(std::move(p)), &x, &f] { p->evaluate_true(x, f); };
+  };
+  EXPECT_EQ(caught<ParameterError>(evaluate_true("parameter")),
+            "problem 'error_kinds_problem': evaluate_true failed: thrown in evaluate_true as parameter");
+  EXPECT_EQ(caught<EvaluationError>(evaluate_true("other")),
+            "problem 'error_kinds_problem': evaluate_true failed: thrown in evaluate_true as other");
+
+  // Each failure is reported with its own message, however many came before,
+  // and a call that succeeds after one reports nothing.
+  {
+    auto p = reg.make_problem("error_kinds_problem", throwing("evaluation", "evaluate"));
+    const std::string expected = "problem 'error_kinds_problem': evaluate failed: thrown in evaluate as evaluation";
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(caught<EvaluationError>([&] { p->evaluate(x, f, rng); }), expected);
+    x(0, 0) = 0.25;
+    EXPECT_NO_THROW(p->evaluate_true(x, f));
+    EXPECT_EQ(f[0], 0.25);
+    EXPECT_EQ(caught<EvaluationError>([&] { p->evaluate(x, f, rng); }), expected);
+  }
+
+  // So does a noise model's apply.
+  const auto apply = [&](const char* kind) {
+    auto n = reg.make_noise("error_kinds_noise", throwing(kind, "apply"));
+    return [n = std::shared_ptr<NoiseModel>(std::move(n)), &x, &f, &rng] { n->apply(x, f, rng); };
+  };
+  EXPECT_EQ(caught<ParameterError>(apply("parameter")),
+            "noise 'error_kinds_noise': apply failed: thrown in apply as parameter");
+  EXPECT_EQ(caught<ConfigError>(apply("configuration")),
+            "noise 'error_kinds_noise': apply failed: thrown in apply as configuration");
+  EXPECT_EQ(caught<EvaluationError>(apply("evaluation")),
+            "noise 'error_kinds_noise': apply failed: thrown in apply as evaluation");
+  EXPECT_EQ(caught<EvaluationError>(apply("other")),
+            "noise 'error_kinds_noise': apply failed: thrown in apply as other");
+
   NullObserver observer;
   RunContext ctx{rng, rng, observer};
   const auto run = [&](const char* kind) {

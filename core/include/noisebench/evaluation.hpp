@@ -13,6 +13,8 @@
 #include <noisebench/problem.hpp>
 #include <noisebench/rng.hpp>
 
+#include <bit>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -101,10 +103,27 @@ namespace detail {
 [[noreturn]] void throw_not_finite(const ConstValuesRef& values, std::string_view who);
 }  // namespace detail
 
+/// Whether every value is finite, on the bits: a double is NaN or infinite
+/// exactly when its exponent field is all ones, and adding 1 to that field
+/// then carries into the sign bit. The OR of all the sums has its sign bit
+/// set when any value is not finite. The loop has no branch and is only
+/// integer operations, so the compiler vectorises it; allFinite() takes one
+/// compare and one branch per value.
+inline bool all_finite(const ConstValuesRef& values) noexcept {
+  const double* v = values.data();
+  std::uint64_t acc = 0;
+  for (Eigen::Index i = 0, n = values.size(); i < n; ++i) {
+    const auto bits = std::bit_cast<std::uint64_t>(v[i]);
+    acc |= (bits & 0x7FF0000000000000ULL) + 0x0010000000000000ULL;
+  }
+  return (acc >> 63) == 0;
+}
+
 /// Throws EvaluationError naming `who` when any value is NaN or infinite.
 /// Inline and vectorised on the (usual) path where every value is finite.
 inline void check_finite(const ConstValuesRef& values, std::string_view who) {
-  if (!values.allFinite()) detail::throw_not_finite(values, who);
+  if (!all_finite(values)) [[unlikely]]
+    detail::throw_not_finite(values, who);
 }
 
 }  // namespace noisebench

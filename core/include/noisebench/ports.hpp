@@ -52,11 +52,17 @@ struct PortStatus {
 };
 
 /// The problem side of the boundary.
+///
+/// The calls made for every batch (`evaluate`, `evaluate_true`, and the noise
+/// port's `apply`) return only the ErrorCode, which travels in a register;
+/// after one of them fails, `failure()` returns its code and message once.
 class ProblemPort {
  public:
   virtual PortStatus info(ProblemInfo& out) noexcept = 0;
-  virtual PortStatus evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) noexcept = 0;
-  virtual PortStatus evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept = 0;
+  virtual ErrorCode evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) noexcept = 0;
+  virtual ErrorCode evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept = 0;
+  /// The failure of the last `evaluate` or `evaluate_true` that did not return ErrorCode::none.
+  virtual PortStatus failure() noexcept = 0;
   virtual PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) noexcept = 0;
   /// Problem::neighbourhood: `published` says whether `out` holds a graph.
   virtual PortStatus neighbourhood(NeighbourhoodGraph& out, bool& published) noexcept = 0;
@@ -69,7 +75,9 @@ class ProblemPort {
 class NoisePort {
  public:
   virtual PortStatus bind(const ProblemInfo& info) noexcept = 0;
-  virtual PortStatus apply(const CandidatesRef& x, ValuesRef values, Rng& rng) noexcept = 0;
+  virtual ErrorCode apply(const CandidatesRef& x, ValuesRef values, Rng& rng) noexcept = 0;
+  /// The failure of the last `apply` that did not return ErrorCode::none.
+  virtual PortStatus failure() noexcept = 0;
 
  protected:
   ~NoisePort() = default;

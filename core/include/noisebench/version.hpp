@@ -9,7 +9,10 @@
 /// tests/core/abi_guard_test.cpp fails until you do.
 ///
 /// History: 3 added the ErrorCode of PortStatus and of `create`, so that a
-/// plugin's error reaches the host as the type it threw.
+/// plugin's error reaches the host as the type it threw. 4 made the calls
+/// made for every batch (ProblemPort::evaluate and evaluate_true,
+/// NoisePort::apply) return the ErrorCode alone, the message of a failure
+/// being taken afterwards with the port's `failure()`.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +20,6 @@
 namespace noisebench {
 
 inline constexpr const char* kSdkVersion = "0.1.0";
-inline constexpr std::uint32_t kAbiVersion = 3;
+inline constexpr std::uint32_t kAbiVersion = 4;
 
 }  // namespace noisebench

@@ -56,18 +56,32 @@ PortStatus guarded(F&& f) noexcept {
   }
 }
 
+/// Runs f on the path of every batch: only the code is returned; a failure's
+/// code and message wait in `failure` for the host to take.
+template <class F>
+ErrorCode guarded_code(PortStatus& failure, F&& f) noexcept {
+  try {
+    f();
+    return ErrorCode::none;
+  } catch (...) {
+    failure = {current_error_code(), current_error_message()};
+    return failure.code;
+  }
+}
+
 class ProblemShim final : public ProblemPort {
  public:
   explicit ProblemShim(std::unique_ptr<Problem> impl) : impl_(std::move(impl)) {}
   PortStatus info(ProblemInfo& out) noexcept override {
     return guarded([&] { out = impl_->info(); });
   }
-  PortStatus evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) noexcept override {
-    return guarded([&] { impl_->evaluate(x, out, rng); });
+  ErrorCode evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) noexcept override {
+    return guarded_code(failure_, [&] { impl_->evaluate(x, out, rng); });
   }
-  PortStatus evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept override {
-    return guarded([&] { impl_->evaluate_true(x, out); });
+  ErrorCode evaluate_true(const CandidatesRef& x, ValuesRef out) noexcept override {
+    return guarded_code(failure_, [&] { impl_->evaluate_true(x, out); });
   }
+  PortStatus failure() noexcept override { return std::exchange(failure_, {}); }
   PortStatus record(const Eigen::Ref<const Eigen::VectorXd>& x, Rng& rng, const std::string& path) noexcept override {
     return guarded([&] { impl_->record(x, rng, path); });
   }
@@ -78,6 +92,7 @@ class ProblemShim final : public ProblemPort {
 
  private:
   std::unique_ptr<Problem> impl_;
+  PortStatus failure_;
 };
 
 class NoiseShim final : public NoisePort {
@@ -86,12 +101,14 @@ class NoiseShim final : public NoisePort {
   PortStatus bind(const ProblemInfo& info) noexcept override {
     return guarded([&] { impl_->bind(info); });
   }
-  PortStatus apply(const CandidatesRef& x, ValuesRef values, Rng& rng) noexcept override {
-    return guarded([&] { impl_->apply(x, values, rng); });
+  ErrorCode apply(const CandidatesRef& x, ValuesRef values, Rng& rng) noexcept override {
+    return guarded_code(failure_, [&] { impl_->apply(x, values, rng); });
   }
+  PortStatus failure() noexcept override { return std::exchange(failure_, {}); }
 
  private:
   std::unique_ptr<NoiseModel> impl_;
+  PortStatus failure_;
 };
 
 class OptimizerShim final : public OptimizerPort {
