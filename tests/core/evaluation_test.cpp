@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
 #include <limits>
 
 using namespace noisebench;
@@ -210,6 +211,29 @@ TEST(CheckFinite, PassesFiniteValuesAndNamesTheFirstBadOne) {
     FAIL() << "no exception";
   } catch (const EvaluationError& e) {
     EXPECT_STREQ(e.what(), "problem (assessment) returned -inf for candidate 1 of the batch");
+  }
+}
+
+// The check tests the exponent bits of every value: the extremes of the
+// finite doubles pass, and one NaN or infinity of either sign fails it
+// wherever it sits, in batches of every length around the vector widths.
+TEST(CheckFinite, AllFiniteOnTheBitsAtEveryPositionAndLength) {
+  using limits = std::numeric_limits<double>;
+  const double finite[] = {0.0, -0.0, 1.0, -1.0, limits::max(), -limits::max(), limits::min(), limits::denorm_min(),
+                           -limits::denorm_min()};
+  const double bad[] = {limits::quiet_NaN(), -limits::quiet_NaN(), limits::signaling_NaN(), limits::infinity(),
+                        -limits::infinity()};
+  for (Eigen::Index n = 0; n <= 19; ++n) {
+    Eigen::VectorXd v(n);
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = finite[i % std::size(finite)];
+    EXPECT_TRUE(all_finite(v)) << "n " << n;
+    for (Eigen::Index at = 0; at < n; ++at) {
+      for (const double b : bad) {
+        Eigen::VectorXd w = v;
+        w[at] = b;
+        EXPECT_FALSE(all_finite(w)) << "n " << n << ", " << b << " at " << at;
+      }
+    }
   }
 }
 
