@@ -13,16 +13,23 @@
 //                                            in thread CPU time (fair on a busy
 //                                            machine); counters objective_ns,
 //                                            inline_ns (per evaluation), ratio
-//                                            = objective / inline, identical
-//                                            (1 when every value of both paths
-//                                            is the same double)
+//                                            = objective / inline,
+//                                            batch_overhead_ns (what the path
+//                                            adds per call: (objective -
+//                                            inline) x B), identical (1 when
+//                                            every value of both paths is the
+//                                            same double)
 //
 // <noise> is `gaussian` (sigma 1, the Pugh 2005 function matrix's model) or
 // `none` (noise-free: the path's overhead against the bare function).
 // B is 20 (a swarm of 20 evaluated in one call) and 1 (optimizers that
 // evaluate one point per call, such as pagmo2's through its fitness()).
 // Points cycle through 64 fixed batches drawn uniformly from [-5.12, 5.12]^30.
-// Goal: ratio <= 1.10 for gaussian, batch 20.
+// Goal: ratio <= 1.10 for gaussian, batch 20. The inline loop's own speed
+// moves with where the linker places it (the noise-free sphere-30 loop took
+// 3.3 ns per evaluation in one build and 4.0 ns in another of the same
+// source), and the ratio with it; batch_overhead_ns is the figure to compare
+// between builds.
 #include "bench_support.hpp"
 
 #include <noisebench/evaluation.hpp>
@@ -153,6 +160,7 @@ void bm_ratio(benchmark::State& state, bool noisy, Eigen::Index batch) {
     state.counters["objective_ns"] = objective_ns;
     state.counters["inline_ns"] = inline_ns;
     state.counters["ratio"] = objective_ns / inline_ns;
+    state.counters["batch_overhead_ns"] = (objective_ns - inline_ns) * static_cast<double>(batch);
     state.counters["identical"] = identical ? 1.0 : 0.0;
     state.SetItemsProcessed(2 * evaluations);
   } catch (const std::exception& e) {
