@@ -219,8 +219,8 @@ TEST(CheckFinite, PassesFiniteValuesAndNamesTheFirstBadOne) {
 // wherever it sits, in batches of every length around the vector widths.
 TEST(CheckFinite, AllFiniteOnTheBitsAtEveryPositionAndLength) {
   using limits = std::numeric_limits<double>;
-  const double finite[] = {0.0, -0.0, 1.0, -1.0, limits::max(), -limits::max(), limits::min(), limits::denorm_min(),
-                           -limits::denorm_min()};
+  const double finite[] = {
+      0.0, -0.0, 1.0, -1.0, limits::max(), -limits::max(), limits::min(), limits::denorm_min(), -limits::denorm_min()};
   const double bad[] = {limits::quiet_NaN(), -limits::quiet_NaN(), limits::signaling_NaN(), limits::infinity(),
                         -limits::infinity()};
   for (Eigen::Index n = 0; n <= 19; ++n) {
