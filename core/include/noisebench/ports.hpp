@@ -56,6 +56,8 @@ struct PortStatus {
 /// The calls made for every batch (`evaluate`, `evaluate_true`, and the noise
 /// port's `apply`) return only the ErrorCode, which travels in a register;
 /// after one of them fails, `failure()` returns its code and message once.
+/// The shim keeps that failure in the port, which is safe because a port is
+/// called from one thread at a time: every run builds its own components.
 class ProblemPort {
  public:
   virtual PortStatus info(ProblemInfo& out) noexcept = 0;
