@@ -27,8 +27,8 @@
 // Points cycle through 64 fixed batches drawn uniformly from [-5.12, 5.12]^30.
 // Goal: ratio <= 1.10 for gaussian, batch 20. The inline loop's own speed
 // moves with where the linker places it (the noise-free sphere-30 loop took
-// 3.3 ns per evaluation in one build and 4.0 ns in another of the same
-// source), and the ratio with it; batch_overhead_ns is the figure to compare
+// 3.3 ns per evaluation in one build and 4.0-4.2 ns in others of the
+// same source), and the ratio with it; batch_overhead_ns is the figure to compare
 // between builds.
 #include "bench_support.hpp"
 

@@ -45,19 +45,10 @@ inline std::string current_error_message() noexcept {
   }
 }
 
-/// Runs f, turning any exception into a failed status of its kind.
-template <class F>
-PortStatus guarded(F&& f) noexcept {
-  try {
-    f();
-    return {};
-  } catch (...) {
-    return {current_error_code(), current_error_message()};
-  }
-}
-
-/// Runs f on the path of every batch: only the code is returned; a failure's
-/// code and message wait in `failure` for the host to take.
+/// Runs f, turning any exception into a failure of its kind: returns the
+/// code, and on failure leaves the code and the message in `failure` (the
+/// calls made for every batch return only the code; the host takes the
+/// message later).
 template <class F>
 ErrorCode guarded_code(PortStatus& failure, F&& f) noexcept {
   try {
@@ -67,6 +58,14 @@ ErrorCode guarded_code(PortStatus& failure, F&& f) noexcept {
     failure = {current_error_code(), current_error_message()};
     return failure.code;
   }
+}
+
+/// Runs f, returning success or the failed status of its kind.
+template <class F>
+PortStatus guarded(F&& f) noexcept {
+  PortStatus status;
+  guarded_code(status, std::forward<F>(f));
+  return status;
 }
 
 class ProblemShim final : public ProblemPort {
