@@ -8,5 +8,6 @@ noisebench_add_test(core_test SOURCES
   results_test.cpp
   rng_test.cpp
   suggest_test.cpp
+  trace_test.cpp
   abi_guard_test.cpp)
 target_compile_definitions(core_test PRIVATE NOISEBENCH_TEST_ABI_LOCK="${CMAKE_CURRENT_SOURCE_DIR}/abi.lock")
