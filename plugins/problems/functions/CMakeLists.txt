@@ -8,10 +8,10 @@ target_link_libraries(noisebench_functions_impl PUBLIC noisebench::sdk)
 target_include_directories(noisebench_functions_impl PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Every loop of the functions starts on a 64-byte boundary. Their per-point
-# loops are a few dozen bytes long, and where one happened to straddle a
-# 64-byte line the noise-free sphere-30 batch of 20 took 87 ns through the
-# plugin instead of 65 ns (bench_evaluation, the same source in two builds).
-# Aligned, it took 65-71 ns wherever the rest of the code landed.
+# loops are a few dozen bytes long. In a build where sphere's inner loop
+# straddled a 64-byte line, a noise-free sphere-30 batch of 20 took 87 ns
+# through the plugin (bench_evaluation); aligned, it took 65-71 ns in builds
+# with different code around it.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(noisebench_functions PRIVATE -falign-loops=64)
   target_compile_options(noisebench_functions_impl PRIVATE -falign-loops=64)
