@@ -9,7 +9,7 @@
 //   evaluation/<noise>/batch:<B>/objective   BudgetedObjective::evaluate on
 //                                            batches of B points
 //   evaluation/<noise>/batch:<B>/inline      the inline loop alone
-//   evaluation/<noise>/batch:<B>/ratio       both, in alternating blocks timed
+//   evaluation/<noise>/batch:<B>/ratio       the paths, in alternating blocks timed
 //                                            in thread CPU time (fair on a busy
 //                                            machine); counters objective_ns,
 //                                            inline_ns (per evaluation), ratio
@@ -17,19 +17,25 @@
 //                                            batch_overhead_ns (what the path
 //                                            adds per call: (objective -
 //                                            inline) x B), identical (1 when
-//                                            every value of both paths is the
-//                                            same double)
+//                                            every value of the paths is the
+//                                            same double), checked_inline_ns
+//                                            (the inline loop plus the
+//                                            objective's two finiteness checks)
+//                                            and ratio_to_checked = objective /
+//                                            checked inline: what the boundary,
+//                                            budget and noise stack add beyond
+//                                            validating the values
 //
 // <noise> is `gaussian` (sigma 1, the Pugh 2005 function matrix's model) or
 // `none` (noise-free: the path's overhead against the bare function).
 // B is 20 (a swarm of 20 evaluated in one call) and 1 (optimizers that
 // evaluate one point per call, such as pagmo2's through its fitness()).
 // Points cycle through 64 fixed batches drawn uniformly from [-5.12, 5.12]^30.
-// Goal: ratio <= 1.10 for gaussian, batch 20. The inline loop's own speed
-// moves with where the linker places it (the noise-free sphere-30 loop took
-// 3.3 ns per evaluation in one build and 4.0-4.2 ns in others of the
-// same source), and the ratio with it; batch_overhead_ns is the figure to compare
-// between builds.
+// Goal: ratio <= 1.10 for gaussian, batch 20. Unaligned, the inline loop's
+// own speed moved with where the linker placed it (the noise-free sphere-30
+// loop took 3.3 ns per evaluation in one build and 4.0-4.2 ns in others of
+// the same source), and the ratio with it; this program is built with its
+// loops aligned to 64 bytes (CMakeLists.txt), as the functions plugin is.
 #include "bench_support.hpp"
 
 #include <noisebench/evaluation.hpp>
@@ -42,6 +48,7 @@
 #include <ctime>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -76,6 +83,8 @@ class ObjectivePath {
     if (noisy) noise_.push(registry().make_noise("gaussian", {{"sigma", kSigma}}), "gaussian", info_);
     objective_ =
         std::make_unique<noisebench::BudgetedObjective>(*problem_, info_, noise_, kBudget, problem_rng_, noise_rng_);
+    // As in a run: the objective calls the plugins' ports straight.
+    if (!objective_->calls_ports()) throw std::runtime_error("the objective does not call the plugins' ports");
   }
   // Through the Objective interface, as an optimizer plugin calls it.
   void operator()(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::VectorXd> out) {
@@ -91,18 +100,29 @@ class ObjectivePath {
   std::unique_ptr<noisebench::BudgetedObjective> objective_;
 };
 
-/// The same values by hand.
-class InlinePath {
+/// The same values by hand; Checked adds the objective's two finiteness
+/// checks (noisebench::all_finite on the function's values, then on the
+/// noisy ones), so that the ratio to it is what the plugin boundary, budget
+/// and noise stack add beyond the validation. Unchecked, the loop is the same
+/// code as without the template.
+template <bool Checked>
+class InlineLoop {
  public:
-  explicit InlinePath(bool noisy) : noisy_(noisy), noise_rng_(4) {}
+  explicit InlineLoop(bool noisy) : noisy_(noisy), noise_rng_(4) {}
   void operator()(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::VectorXd> out) {
     for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = x.col(j).array().square().sum();
+    if constexpr (Checked) {
+      if (!noisebench::all_finite(out)) throw std::runtime_error("not finite");
+    }
     if (noisy_) {
       // The stream as a local, so that its state stays in registers: the
       // fastest form of this loop.
       noisebench::Rng rng = noise_rng_;
       for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] += kSigma * rng.normal();
       noise_rng_ = rng;
+      if constexpr (Checked) {
+        if (!noisebench::all_finite(out)) throw std::runtime_error("not finite");
+      }
     }
   }
 
@@ -110,6 +130,7 @@ class InlinePath {
   bool noisy_;
   noisebench::Rng noise_rng_;
 };
+using InlinePath = InlineLoop<false>;
 
 template <class Path>
 void bm_path(benchmark::State& state, bool noisy, Eigen::Index batch) {
@@ -133,11 +154,12 @@ void bm_ratio(benchmark::State& state, bool noisy, Eigen::Index batch) {
   try {
     ObjectivePath objective(noisy);
     InlinePath inline_path(noisy);
+    InlineLoop<true> checked_path(noisy);
     const Eigen::MatrixXd pool = candidate_pool(batch);
-    Eigen::VectorXd a(batch), b(batch);
+    Eigen::VectorXd a(batch), b(batch), c(batch);
     // Enough calls per block that the clock's resolution does not matter.
     const int block = static_cast<int>(4096 / batch);
-    double objective_s = 0, inline_s = 0;
+    double objective_s = 0, inline_s = 0, checked_s = 0;
     std::int64_t evaluations = 0;
     bool identical = true;
     Eigen::Index next = 0;
@@ -149,20 +171,27 @@ void bm_ratio(benchmark::State& state, bool noisy, Eigen::Index batch) {
       const double t1 = thread_seconds();
       for (int k = 0; k < block; ++k) inline_path(pool.middleCols(((next + k) % kPool) * batch, batch), b);
       const double t2 = thread_seconds();
-      identical = identical && a == b;
+      for (int k = 0; k < block; ++k) checked_path(pool.middleCols(((next + k) % kPool) * batch, batch), c);
+      const double t3 = thread_seconds();
+      identical = identical && a == b && a == c;
       objective_s += t1 - t0;
       inline_s += t2 - t1;
+      checked_s += t3 - t2;
       evaluations += block * batch;
       next = (next + block) % kPool;
     }
-    const double objective_ns = 1e9 * objective_s / static_cast<double>(evaluations);
-    const double inline_ns = 1e9 * inline_s / static_cast<double>(evaluations);
+    const auto per_evaluation = [&](double s) { return 1e9 * s / static_cast<double>(evaluations); };
+    const double objective_ns = per_evaluation(objective_s);
+    const double inline_ns = per_evaluation(inline_s);
+    const double checked_ns = per_evaluation(checked_s);
     state.counters["objective_ns"] = objective_ns;
     state.counters["inline_ns"] = inline_ns;
     state.counters["ratio"] = objective_ns / inline_ns;
     state.counters["batch_overhead_ns"] = (objective_ns - inline_ns) * static_cast<double>(batch);
+    state.counters["checked_inline_ns"] = checked_ns;
+    state.counters["ratio_to_checked"] = objective_ns / checked_ns;
     state.counters["identical"] = identical ? 1.0 : 0.0;
-    state.SetItemsProcessed(2 * evaluations);
+    state.SetItemsProcessed(3 * evaluations);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
   }

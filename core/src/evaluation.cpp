@@ -1,6 +1,8 @@
 #include <noisebench/error.hpp>
 #include <noisebench/evaluation.hpp>
 
+#include "host_ports.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -25,7 +27,9 @@ void throw_not_finite(const ConstValuesRef& values, std::string_view who) {
 
 void NoiseStack::push(std::unique_ptr<NoiseModel> model, std::string label, const ProblemInfo& info) {
   model->bind(info);
-  layers_.push_back({std::move(model), std::move(label)});
+  NoisePort* port = detail::port_of(*model);
+  layers_.push_back({std::move(model), std::move(label), port});
+  ported_ = ported_ && port != nullptr;
 }
 
 void NoiseStack::apply(const CandidatesRef& x, ValuesRef values, Rng& rng) {
@@ -44,7 +48,8 @@ BudgetedObjective::BudgetedObjective(Problem& problem, const ProblemInfo& info, 
       noise_(noise),
       budget_(budget),
       problem_rng_(problem_rng),
-      noise_rng_(noise_rng) {}
+      noise_rng_(noise_rng),
+      problem_port_(detail::port_of(problem)) {}
 
 // This is the path of every evaluation of every run (one call per point for
 // optimizers that evaluate one at a time): nothing is allocated, no message
@@ -62,15 +67,21 @@ EvalResult BudgetedObjective::evaluate(const CandidatesRef& x, ValuesRef out) no
   // finiteness check instead of passing on what the buffer held.
   out.setConstant(std::numeric_limits<double>::quiet_NaN());
   const Eigen::Index n = cols <= left ? cols : static_cast<Eigen::Index>(left);
-  try {
-    if (n == cols) {
-      // The whole batch: the caller's views as they are, no narrower copies.
-      observe(x, out);
-    } else {
-      observe(x.leftCols(n), out.head(n));
+  if (calls_ports()) [[likely]] {
+    const int step = n == cols ? observe_ports(x, out) : observe_ports(x.leftCols(n), out.head(n));
+    if (step != 0) [[unlikely]]
+      return port_failure(step, n, out);
+  } else {
+    try {
+      if (n == cols) {
+        // The whole batch: the caller's views as they are, no narrower copies.
+        observe(x, out);
+      } else {
+        observe(x.leftCols(n), out.head(n));
+      }
+    } catch (const std::exception& e) {
+      return fail(e.what(), out);
     }
-  } catch (const std::exception& e) {
-    return fail(e.what(), out);
   }
   used_ += n;
   ++batches_;
@@ -117,6 +128,43 @@ void BudgetedObjective::observe(const CandidatesRef& x, ValuesRef values) {
   problem_.evaluate(x, values, problem_rng_);
   check_finite(values, "problem");
   if (!noise_.empty()) noise_.apply(x, values, noise_rng_);
+}
+
+// Steps: 1 the problem's evaluate failed, 2 its values are not all finite;
+// 2k + 3 and 2k + 4 the same for noise layer k (from 0). A failed port call
+// keeps its message in the port until the wrapper asks for it.
+inline int BudgetedObjective::observe_ports(const CandidatesRef& x, ValuesRef values) noexcept {
+  if (problem_port_->evaluate(x, values, problem_rng_) != ErrorCode::none) [[unlikely]]
+    return 1;
+  if (!all_finite(values)) [[unlikely]]
+    return 2;
+  int step = 3;
+  for (const auto& layer : noise_.layers_) {
+    if (layer.port->apply(x, values, noise_rng_) != ErrorCode::none) [[unlikely]]
+      return step;
+    if (!all_finite(values)) [[unlikely]]
+      return step + 1;
+    step += 2;
+  }
+  return 0;
+}
+
+[[gnu::noinline, gnu::cold]] EvalResult BudgetedObjective::port_failure(int step, Eigen::Index n,
+                                                                        ValuesRef out) noexcept {
+  // The message observe() would give: the wrapper's rethrown failure, or the
+  // finiteness check's.
+  try {
+    if (step == 1) detail::rethrow_evaluate_failure(problem_);
+    if (step == 2) detail::throw_not_finite(out.head(n), "problem");
+    const auto& layer = noise_.layers_[static_cast<std::size_t>((step - 3) / 2)];
+    if (step % 2 == 1) detail::rethrow_apply_failure(*layer.model);
+    detail::throw_not_finite(out.head(n), "noise '" + layer.label + "'");
+  } catch (const std::exception& e) {
+    return fail(e.what(), out);
+  } catch (...) {
+    // Only error.hpp's types and std::bad_alloc are thrown above.
+  }
+  return fail("", out);
 }
 
 const NeighbourhoodGraph* BudgetedObjective::neighbourhood() const noexcept {

@@ -4,6 +4,8 @@
 #include <noisebench/suggest.hpp>
 #include <noisebench/version.hpp>
 
+#include "host_ports.hpp"
+
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <fmt/format.h>
@@ -108,8 +110,10 @@ class HostProblem final : public Problem {
   }
   void evaluate(const CandidatesRef& x, ValuesRef out, Rng& rng) override {
     if (port_->evaluate(x, out, rng) != ErrorCode::none) [[unlikely]]
-      call_failed(binding_, "evaluate", port_->failure());
+      evaluate_failed();
   }
+  [[noreturn]] void evaluate_failed() const { call_failed(binding_, "evaluate", port_->failure()); }
+  ProblemPort* port() const noexcept { return port_; }
   void evaluate_true(const CandidatesRef& x, ValuesRef out) override {
     if (port_->evaluate_true(x, out) != ErrorCode::none) [[unlikely]]
       call_failed(binding_, "evaluate_true", port_->failure());
@@ -137,8 +141,10 @@ class HostNoise final : public NoiseModel {
   }
   void apply(const CandidatesRef& x, ValuesRef values, Rng& rng) override {
     if (port_->apply(x, values, rng) != ErrorCode::none) [[unlikely]]
-      call_failed(binding_, "apply", port_->failure());
+      apply_failed();
   }
+  [[noreturn]] void apply_failed() const { call_failed(binding_, "apply", port_->failure()); }
+  NoisePort* port() const noexcept { return port_; }
 
  private:
   BindingPtr binding_;
@@ -164,6 +170,20 @@ class HostOptimizer final : public Optimizer {
 };
 
 }  // namespace
+
+ProblemPort* detail::port_of(Problem& problem) noexcept {
+  auto* host = dynamic_cast<HostProblem*>(&problem);
+  return host != nullptr ? host->port() : nullptr;
+}
+
+NoisePort* detail::port_of(NoiseModel& model) noexcept {
+  auto* host = dynamic_cast<HostNoise*>(&model);
+  return host != nullptr ? host->port() : nullptr;
+}
+
+void detail::rethrow_evaluate_failure(Problem& problem) { dynamic_cast<HostProblem&>(problem).evaluate_failed(); }
+
+void detail::rethrow_apply_failure(NoiseModel& model) { dynamic_cast<HostNoise&>(model).apply_failed(); }
 
 void* Registry::Binding::create(const json& params) const {
   char error[2048] = {0};

@@ -4,6 +4,7 @@ noisebench_add_test(core_test SOURCES
   evaluation_test.cpp
   loader_test.cpp
   matrix_test.cpp
+  objective_ports_test.cpp
   params_test.cpp
   results_test.cpp
   rng_test.cpp

@@ -22,6 +22,9 @@
 
 namespace noisebench {
 
+class ProblemPort;
+class NoisePort;
+
 /// Noise models applied in order. Empty: noise-free.
 class NoiseStack {
  public:
@@ -34,11 +37,14 @@ class NoiseStack {
   void apply(const CandidatesRef& x, ValuesRef values, Rng& rng);
 
  private:
+  friend class BudgetedObjective;
   struct Layer {
     std::unique_ptr<NoiseModel> model;
     std::string label;
+    NoisePort* port;  // the plugin's port behind `model`, or null
   };
   std::vector<Layer> layers_;
+  bool ported_ = true;  // every layer has a port
 };
 
 /// The Objective the runner hands an optimizer.
@@ -69,6 +75,11 @@ class BudgetedObjective final : public Objective {
   const std::string& failure() const noexcept { return failure_; }
   /// Number of evaluate() calls (batches).
   std::int64_t batches() const noexcept { return batches_; }
+  /// True when the problem and every noise layer are plugin components the
+  /// Registry created: each batch then calls their ports straight, without
+  /// the host wrappers' calls and exceptions in between (the same values,
+  /// counts and failure messages as through the wrappers).
+  bool calls_ports() const noexcept { return problem_port_ != nullptr && noise_.ported_; }
 
  private:
   Problem& problem_;
@@ -79,6 +90,7 @@ class BudgetedObjective final : public Objective {
   std::int64_t batches_ = 0;
   Rng& problem_rng_;
   Rng& noise_rng_;
+  ProblemPort* problem_port_;  // the plugin's port behind problem_, or null
   // A failed neighbourhood fetch (in a const call) fails the run too.
   mutable bool failed_ = false;
   mutable std::string failure_;
@@ -87,8 +99,15 @@ class BudgetedObjective final : public Objective {
   mutable Graph graph_ = Graph::none;
   mutable NeighbourhoodGraph graph_data_;
 
-  // Problem, finiteness check, noise stack on a batch within the budget.
+  // Problem, finiteness check, noise stack on a batch within the budget,
+  // through the components' interfaces (a failure throws).
   void observe(const CandidatesRef& x, ValuesRef values);
+  // The same steps through the plugins' ports when calls_ports(): returns 0,
+  // or the step that failed (see port_failure), without throwing.
+  int observe_ports(const CandidatesRef& x, ValuesRef values) noexcept;
+  // Step `step` of observe_ports failed on the first `n` values of `out`:
+  // fails the run with the message observe() would have thrown.
+  EvalResult port_failure(int step, Eigen::Index n, ValuesRef out) noexcept;
   // A batch not evaluated: the run failed before, the batch is malformed
   // (which fails the run), or the budget is spent.
   EvalResult refuse(const CandidatesRef& x, ValuesRef out) noexcept;
