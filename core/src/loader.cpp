@@ -405,10 +405,12 @@ const Registry::Entry& Registry::entry(std::string_view name, ComponentKind kind
   auto it = components_.find(name);
   if (it != components_.end() && it->second.info.kind == kind) return it->second;
   if (it != components_.end()) {
-    throw ConfigError(fmt::format("'{}' is a {} component, expected a component of kind {}", name,
+    throw ConfigError(fmt::format("'{}' is {} {} component, expected a component of kind {}", name,
+                                  it->second.info.kind == ComponentKind::optimizer ? "an" : "a",
                                   to_string(it->second.info.kind), to_string(kind)));
   }
-  throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), name, did_you_mean(name, names(kind))));
+  throw ConfigError(
+      fmt::format("unknown {} '{}'{}", to_string(kind), show_name(name), did_you_mean(name, names(kind))));
 }
 
 const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) const { return entry(name, kind).info; }

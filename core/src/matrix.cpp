@@ -194,8 +194,9 @@ class Ctx {
   void only(const json& obj, const std::string& pointer, const std::vector<std::string>& allowed) const {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
       if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
-        throw ConfigError(fmt::format("{}: unknown field '{}'{}{}", file_, it.key(), did_you_mean(it.key(), allowed),
-                                      where(pointer + "/" + it.key(), "")));
+        throw ConfigError(fmt::format("{}: unknown field '{}'{}{}", file_, show_name(it.key()),
+                                      did_you_mean(it.key(), allowed),
+                                      where(pointer + "/" + pointer_token(it.key()), "")));
       }
     }
   }
@@ -235,11 +236,11 @@ class Ctx {
   const std::string& file() const noexcept { return file_; }
   const MatrixLimits& limits() const noexcept { return limits_; }
 
-  /// A label: at most kMaxLabelLength characters, no control characters, no '|'.
+  /// A label: at most kMaxLabelLength bytes of UTF-8, no control characters, no '|'.
   void label(const std::string& label, const std::string& pointer) const {
     if (label.size() > kMaxLabelLength) {
-      fail(pointer, "label", fmt::format("have at most {} characters", kMaxLabelLength), label,
-           fmt::format(" ({} characters)", label.size()));
+      fail(pointer, "label", fmt::format("have at most {} bytes (UTF-8)", kMaxLabelLength), label,
+           fmt::format(" ({} bytes)", label.size()));
     }
     if (label.find('|') != std::string::npos) {
       fail(pointer, "label", "not contain '|' (it separates the labels in a cell's key, which seeds its runs)", label);
@@ -430,8 +431,8 @@ Entry parse_entry_fields(const Ctx& ctx, const json& e, const std::string& point
   // Check given parameters one by one so that errors point at the right place.
   for (auto it = out.params.begin(); it != out.params.end(); ++it) {
     try {
-      it.value() =
-          out.info->schema.check(it.key(), it.value(), out.plugin, pointer + "/params/" + it.key(), ctx.file());
+      it.value() = out.info->schema.check(it.key(), it.value(), out.plugin,
+                                          pointer + "/params/" + pointer_token(it.key()), ctx.file());
     } catch (const ParameterError& err) {
       throw ConfigError(err.what());
     }
@@ -445,7 +446,7 @@ void parse_sweep(const Ctx& ctx, const json& e, const std::string& pointer, Entr
   const auto& sweep = e.at("sweep");
   ctx.object(sweep, pointer + "/sweep", "sweep");
   for (auto it = sweep.begin(); it != sweep.end(); ++it) {
-    const std::string at = pointer + "/sweep/" + it.key();
+    const std::string at = pointer + "/sweep/" + pointer_token(it.key());
     const std::vector<json> given = sweep_values(ctx, it.value(), at, "sweep." + it.key());
     if (entry.params.contains(it.key())) {
       ctx.fail(at, "sweep." + it.key(), "not also be set in params", entry.params.at(it.key()));
@@ -574,7 +575,7 @@ std::optional<std::int64_t> parse_header(const Ctx& ctx, const json& doc, Matrix
   }
   if (!safe) {
     ctx.fail("/name", "name",
-             fmt::format("be a file name of at most {} characters (no '/', '\\' or control characters, not . or "
+             fmt::format("be a file name of at most {} bytes (no '/', '\\' or control characters, not . or "
                          "..): it names the default output directory results/<name>",
                          kMaxLabelLength),
              doc.at("name"));

@@ -313,7 +313,8 @@ json Schema::check(const std::string& name, const json& value, const std::string
   if (p == nullptr) {
     std::vector<std::string> names;
     for (const auto& q : params_) names.push_back(q.name);
-    throw ParameterError(subject + ": unknown parameter '" + name + "'" + did_you_mean(name, names) + where(at, file));
+    throw ParameterError(subject + ": unknown parameter '" + show_name(name) + "'" + did_you_mean(name, names) +
+                         where(at, file));
   }
   if (!valid(*p, value)) {
     std::string hint;

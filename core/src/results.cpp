@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <noisebench/params.hpp>
+#include <noisebench/suggest.hpp>
 #include <noisebench/rng.hpp>
 
 #include <fcntl.h>
@@ -851,6 +852,23 @@ void refuse_linked_parts(const fs::path& dir) {
   }
 }
 
+/// " at /seed (stored 1, given 2)": where `given` first differs from
+/// `stored` (JSON Patch order), or "" when that cannot be said.
+std::string first_difference(const json& stored, const json& given) {
+  try {
+    const json patch = json::diff(stored, given);
+    if (patch.empty()) return "";
+    std::string path = patch.front().at("path").get<std::string>();
+    // An element appended to an array: show the arrays.
+    if (path.ends_with("/-")) path.resize(path.size() - 2);
+    const json::json_pointer at(path);
+    const auto show = [&](const json& doc) { return doc.contains(at) ? show_value(doc.at(at)) : "nothing"; };
+    return fmt::format(" at {} (stored {}, given {})", path.empty() ? "/" : show_name(path), show(stored), show(given));
+  } catch (const json::exception&) {
+    return "";
+  }
+}
+
 /// Resume: the stored matrix must be the one given.
 void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
   const fs::path stored = store_path(dir, StorePart::matrix);
@@ -865,9 +883,9 @@ void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
     }
     if (old != matrix.source) {
       throw ConfigError(
-          fmt::format("{}: --resume refused: the stored matrix differs from the one given; resume "
+          fmt::format("{}: --resume refused: the stored matrix differs from the one given{}; resume "
                       "with the same matrix or choose another --out",
-                      stored.string()));
+                      stored.string(), first_difference(old, matrix.source)));
     }
   } else if (fs::exists(runs) && fs::file_size(runs) > 0) {
     throw ConfigError(

@@ -1,5 +1,8 @@
 #include <noisebench/suggest.hpp>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <numeric>
 
@@ -53,6 +56,31 @@ std::string closest(std::string_view name, const std::vector<std::string>& candi
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
   const std::string c = closest(name, candidates);
   return c.empty() ? std::string() : "; did you mean '" + c + "'?";
+}
+
+std::string show_name(std::string_view name) {
+  constexpr std::size_t kKeep = 56;
+  std::string s = nlohmann::json(std::string(name)).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  s = s.substr(1, s.size() - 2);  // without the quotes; '"' and '\\' stay escaped
+  if (s.size() <= kKeep + 3) return s;
+  // Cut at a character boundary, and never inside an escape.
+  std::size_t cut = kKeep;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  if (const auto esc = s.rfind('\\', cut); esc != std::string::npos && cut - esc < 6) cut = esc;
+  return fmt::format("{}... ({} characters)", s.substr(0, cut), name.size());
+}
+
+std::string pointer_token(std::string_view key) {
+  std::string token;
+  for (const char c : key) {
+    if (c == '~')
+      token += "~0";
+    else if (c == '/')
+      token += "~1";
+    else
+      token += c;
+  }
+  return show_name(token);
 }
 
 }  // namespace noisebench

@@ -222,15 +222,43 @@ Trajectory parse_trajectory(const json& doc) {
     }
   }
   if (!doc.contains("robots") || !doc.at("robots").is_array()) throw std::runtime_error("no \"robots\" array");
+  t.metres = doc.value("format", "") == "noisebench-khepera-trajectory";
   for (const auto& r : doc.at("robots")) {
     if (r.is_object() && r.contains("path"))
       t.robots.push_back(parse_points(r.at("path")));
     else
       t.robots.push_back(parse_points(r));
     t.roles.push_back(r.is_object() && r.contains("role") && r["role"].is_string() ? r["role"].get<std::string>() : "");
+    t.motion.push_back(motion_of(r, t.robots.back()));
   }
   if (t.robots.empty()) throw std::runtime_error("\"robots\" is empty");
   return t;
+}
+
+Motion motion_of(const json& robot, const std::vector<std::pair<double, double>>& path) {
+  Motion m;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    m.path += std::hypot(path[i].first - path[i - 1].first, path[i].second - path[i - 1].second);
+  if (!robot.is_object()) return m;
+  if (robot.contains("wheel_speeds")) {
+    m.forward_steps = m.backward_steps = m.reversals = 0;
+    int last = 0;  // the sign of the last step that moved
+    for (const auto& w : robot.at("wheel_speeds")) {
+      const double sum = w.at(0).get<double>() + w.at(1).get<double>();
+      const int sign = sum > 0 ? 1 : sum < 0 ? -1 : 0;
+      if (sign == 0) continue;
+      (sign > 0 ? m.forward_steps : m.backward_steps) += 1;
+      if (last != 0 && sign != last) ++m.reversals;
+      last = sign;
+    }
+  }
+  if (robot.contains("heading")) {
+    const auto& h = robot.at("heading");
+    m.turn = 0;
+    for (std::size_t i = 1; i < h.size(); ++i)
+      m.turn += std::abs(std::remainder(h[i].get<double>() - h[i - 1].get<double>(), 2 * M_PI));
+  }
+  return m;
 }
 
 std::vector<const RunRecord*> ResultsData::runs_of(std::size_t cell) const {

@@ -30,7 +30,7 @@ bool spans_decades(const std::vector<double>& values) {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  return hi > 0 && hi / lo > 1e3;
+  return hi > 0 && hi / lo > 1e2;
 }
 
 Figure write_plot(const std::filesystem::path& report_dir, const PlotSpec& spec, const std::string& data,

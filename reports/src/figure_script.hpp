@@ -37,7 +37,7 @@ unsigned gnuplot_processes(const FigureOptions& o);
 void render_figures(std::vector<Figure>& figs, const std::filesystem::path& report_dir, const FigureOptions& o,
                     std::vector<std::string>& notes);
 
-/// True when every value is positive and they span more than three decades.
+/// True when every value is positive and they span more than two decades (a ratio above 100).
 bool spans_decades(const std::vector<double>& values);
 
 }  // namespace noisebench::reports::detail

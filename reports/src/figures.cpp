@@ -10,6 +10,8 @@
 #include <cmath>
 #include <atomic>
 #include <map>
+#include <string>
+#include <string_view>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -203,11 +205,13 @@ void final_bars(const ComparisonTable& t, const fs::path& dir, const FigureOptio
   spec.id = "final_" + t.id;
   spec.title = "final performance: " + t.title;
   spec.xlabel = t.row_axis;
-  spec.ylabel = "assessed value (mean, std error bars)";
+  spec.ylabel = "assessed value (mean +/- 1 s.d.)";
   std::string text = fmt::format("# {}\n# columns: {} then mean std per optimizer:", spec.title, t.row_axis);
   for (const auto& c : t.columns) text += " [" + c + "]";
   text += "\n";
   std::vector<double> all;
+  bool below_zero = false;  // a mean, or a bar's lower end, at or below 0
+  bool negative = false;    // a mean below 0
   for (const auto& row : t.rows) {
     std::string label = row.label;
     std::replace(label.begin(), label.end(), '"', '\'');
@@ -217,6 +221,8 @@ void final_bars(const ComparisonTable& t, const fs::path& dir, const FigureOptio
       if (c.n > 0) {
         all.push_back(c.mean);
         all.push_back(c.mean + c.std);
+        below_zero = below_zero || !(c.mean - c.std > 0);
+        negative = negative || c.mean < 0;
       }
     }
     text += "\n";
@@ -231,9 +237,14 @@ void final_bars(const ComparisonTable& t, const fs::path& dir, const FigureOptio
         fmt::format("DATA using {}:{}{} title {}", col, col + 1, k == 0 ? ":xtic(1)" : "", gp_quote(t.columns[k])));
   }
   spec.logy = detail::spans_decades(all);
+  // Bars start at 0 on a linear axis, so that their heights compare.
+  if (!spec.logy && !negative) spec.setup.emplace_back("set yrange [0:*]");
   Figure f = detail::write_plot(dir, spec, text, o, png);
   f.kind = "final";
-  f.caption = "Mean assessed value per algorithm with one-standard-deviation error bars.";
+  f.caption = "Mean assessed value per algorithm with error bars of one standard deviation either side";
+  f.caption += spec.logy && below_zero ? "; log scale: a lower bar that would reach zero or below leaves the axis."
+               : spec.logy             ? "; log scale."
+                                       : ".";
   out.push_back(std::move(f));
 }
 
@@ -241,9 +252,11 @@ void trajectory(const Trajectory& tr, std::size_t k, const fs::path& dir, const 
                 const std::string& png, std::vector<Figure>& out) {
   PlotSpec spec;
   spec.id = fmt::format("trajectory_{:03}_{}", k, detail::slug(tr.file.stem().string()));
-  spec.title = "trajectories: " + tr.file.string();
-  spec.xlabel = "x";
-  spec.ylabel = "y";
+  std::string name = tr.file.stem().string();  // "x" of x.trajectory.json
+  if (name.ends_with(".trajectory")) name.resize(name.size() - std::string_view(".trajectory").size());
+  spec.title = "trajectories: " + name;
+  spec.xlabel = tr.metres ? "x (m)" : "x";
+  spec.ylabel = tr.metres ? "y (m)" : "y";
   spec.setup = {"set size ratio -1", "set key outside right top"};
   std::string text = "# " + spec.title + "\n# blocks: arena (closed), obstacles, one per robot; columns: x y\n";
   int block = 0;
@@ -268,10 +281,25 @@ void trajectory(const Trajectory& tr, std::size_t k, const fs::path& dir, const 
                                        gp_quote(fmt::format("robot {}{}", i + 1, role))));
     spec.clauses.push_back(
         fmt::format("DATA index {} every ::0::0 using 1:2 with points pt 7 ps 1 lc {} notitle", b, i + 1));
+    if (tr.robots[i].size() > 1) {
+      spec.clauses.push_back(fmt::format("DATA index {} every ::{}::{} using 1:2 with points pt 2 ps 1.5 lc {} notitle",
+                                         b, tr.robots[i].size() - 1, tr.robots[i].size() - 1, i + 1));
+    }
   }
   Figure f = detail::write_plot(dir, spec, text, o, png);
   f.kind = "trajectory";
-  f.caption = "Robot paths (dot: start) in the arena, from " + tr.file.string() + ".";
+  f.caption = "Robot paths (dot: start, cross: end) in the arena, from " + tr.file.string() + ".";
+  for (std::size_t i = 0; i < tr.robots.size() && i < tr.motion.size(); ++i) {
+    const Motion& m = tr.motion[i];
+    const std::string role = i < tr.roles.size() && !tr.roles[i].empty() ? " (" + tr.roles[i] + ")" : std::string();
+    f.caption += fmt::format(" Robot {}{}: path {:.2f}{}", i + 1, role, m.path, tr.metres ? " m" : "");
+    if (m.forward_steps >= 0) {
+      f.caption += fmt::format(", {} steps forward and {} backward, {} reversal{}", m.forward_steps, m.backward_steps,
+                               m.reversals, m.reversals == 1 ? "" : "s");
+    }
+    if (m.turn >= 0) f.caption += fmt::format(", turned {:.1f} rad", m.turn);
+    f.caption += ".";
+  }
   out.push_back(std::move(f));
 }
 

@@ -56,6 +56,12 @@ TEST(Loader, UnknownNamesSuggestTheClosest) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "'sphere' is a problem component, expected a component of kind optimizer");
   }
+  try {
+    test::bundled().get("pso", ComponentKind::problem);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "'pso' is an optimizer component, expected a component of kind problem");
+  }
 }
 
 TEST(Loader, CreatedComponentsWorkThroughTheBoundary) {

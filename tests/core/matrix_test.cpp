@@ -325,9 +325,9 @@ TEST(Matrix, LabelsCannotMakeTwoCellsShareAKey) {
             "runs), got \"p|x\" (at /problems/0/label)");
   json d2 = base();
   d2["optimizers"][0]["label"] = std::string(10000, 'L');
-  EXPECT_NE(error_of(d2).find("m.json: label must have at most 200 characters, got \"LLLL"), std::string::npos)
+  EXPECT_NE(error_of(d2).find("m.json: label must have at most 200 bytes (UTF-8), got \"LLLL"), std::string::npos)
       << error_of(d2);
-  EXPECT_NE(error_of(d2).find("(10000 characters) (at /optimizers/0/label)"), std::string::npos) << error_of(d2);
+  EXPECT_NE(error_of(d2).find("(10000 bytes) (at /optimizers/0/label)"), std::string::npos) << error_of(d2);
 }
 
 TEST(Matrix, TheNameMustBeOnePathComponent) {
@@ -336,7 +336,7 @@ TEST(Matrix, TheNameMustBeOnePathComponent) {
     json d = base();
     d["name"] = name;
     const std::string e = error_of(d);
-    EXPECT_NE(e.find("m.json: name must be a file name of at most 200 characters (no '/', '\\' or control characters, "
+    EXPECT_NE(e.find("m.json: name must be a file name of at most 200 bytes (no '/', '\\' or control characters, "
                      "not . or ..): it names the default output directory results/<name>, got "),
               std::string::npos)
         << name << ": " << e;
@@ -401,4 +401,33 @@ TEST(Matrix, EveryProductVariesItsLastListFastest) {
   EXPECT_EQ(noises, (std::vector<std::string>{"a(sigma=1)+b(sigma=3)", "a(sigma=1)+b(sigma=4)", "a(sigma=2)+b(sigma=3)",
                                               "a(sigma=2)+b(sigma=4)"}));
   EXPECT_EQ(m.cells[9].key, "p(dimension=2,upper=2)|a(sigma=1)+b(sigma=3)|RS2");
+}
+
+TEST(Matrix, NamesFromTheInputAreShownOnOneLineCutAndInPointerForm) {
+  // Control characters in a key or a plugin name are escaped: one line.
+  json d = base();
+  d["seed\n"] = 1;
+  EXPECT_EQ(error_of(d), "m.json: unknown field 'seed\\n'; did you mean 'seed'? (at /seed\\n)");
+  d = base();
+  d["problems"][0]["plugin"] = std::string("sphere\0", 7);
+  EXPECT_EQ(error_of(d), "m.json: unknown problem 'sphere\\u0000'; did you mean 'sphere'? (at /problems/0/plugin)");
+  d = base();
+  d["problems"][0]["params"]["dim\x1b[31m"] = 2;
+  EXPECT_EQ(error_of(d), "sphere: unknown parameter 'dim\\u001b[31m' (at /problems/0/params/dim\\u001b[31m in m.json)");
+  // A long name is cut, with its length.
+  d = base();
+  d["problems"][0]["plugin"] = std::string(100000, 'q');
+  EXPECT_EQ(error_of(d),
+            "m.json: unknown problem '" + std::string(56, 'q') + "... (100000 characters)' (at /problems/0/plugin)");
+  d = base();
+  d[std::string(1000, 'k')] = 1;
+  EXPECT_EQ(error_of(d), "m.json: unknown field '" + std::string(56, 'k') + "... (1000 characters)' (at /" +
+                             std::string(56, 'k') + "... (1000 characters))");
+  // Pointers escape '~' and '/' (RFC 6901).
+  d = base();
+  d["a/b~c"] = 1;
+  EXPECT_EQ(error_of(d), "m.json: unknown field 'a/b~c' (at /a~1b~0c)");
+  d = base();
+  d["problems"][0]["params"]["di/m"] = 2;
+  EXPECT_EQ(error_of(d), "sphere: unknown parameter 'di/m' (at /problems/0/params/di~1m in m.json)");
 }

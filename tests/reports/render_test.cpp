@@ -74,4 +74,21 @@ TEST(Render, ReportJobsMustBePositive) {
   EXPECT_EQ(run(cmd, out), 2) << out;
   EXPECT_NE(out.find("report: --jobs must be >= 1, got 0"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(s.base / "render-bad" / "index.html"));
+  // -1 is a number like 0, not "not given".
+  EXPECT_EQ(run(cmd.substr(0, cmd.size() - 1) + "-1", out), 2) << out;
+  EXPECT_NE(out.find("report: --jobs must be >= 1, got -1"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(s.base / "render-bad" / "index.html"));
+}
+
+TEST(Render, AGnuplotNamedOnTheCommandLineMustExist) {
+  const auto& s = store();
+  ASSERT_TRUE(s.error.empty()) << s.error;
+  for (const std::string& gnuplot : {(s.base / "no-such-gnuplot").string(), std::string("no-such-gnuplot-on-path")}) {
+    std::string out;
+    const std::string cmd = std::string("'") + NOISEBENCH_TEST_BINARY + "' report '" + s.results.string() +
+                            "' --out '" + (s.base / "render-gp").string() + "' --gnuplot '" + gnuplot + "'";
+    EXPECT_EQ(run(cmd, out), 2) << out;
+    EXPECT_EQ(out, "noisebench: error: report: --gnuplot must name an executable program, got '" + gnuplot + "'\n");
+    EXPECT_FALSE(fs::exists(s.base / "render-gp" / "index.html"));
+  }
 }

@@ -201,7 +201,18 @@ TEST(BadInput, ResumeWithAnotherMatrixIsRefused) {
   test::write_file(dir / "m2.json", d.dump());
   const auto r = test::noisebench("run '" + (dir / "m2.json").string() + "'" + out + " --resume");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("--resume refused: the stored matrix differs from the one given"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--resume refused: the stored matrix differs from the one given at /runs (stored 2, given 3); "
+                       "resume with the same matrix or choose another --out\n"),
+            std::string::npos)
+      << r.out;
+  // An entry added to a list: the lists are shown.
+  d = good();
+  d["optimizers"].push_back({{"label", "RS2"}, {"plugin", "random_search"}});
+  test::write_file(dir / "m3.json", d.dump());
+  const auto r3 = test::noisebench("run '" + (dir / "m3.json").string() + "'" + out + " --resume");
+  EXPECT_EQ(r3.exit_code, 2);
+  EXPECT_NE(r3.out.find("the stored matrix differs from the one given at /optimizers (stored [{"), std::string::npos)
+      << r3.out;
 }
 
 TEST(BadInput, UnknownCommandAndMissingArgument) {

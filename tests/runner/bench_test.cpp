@@ -91,3 +91,47 @@ TEST(Bench, AFilterThatMatchesNothingOrAnOutputInNoDirectoryIsAnError) {
   EXPECT_EQ(r.out, "noisebench: error: bench: --out must be in an existing directory, got '" + out +
                        "' (no directory '" + (dir / "no").string() + "')\n");
 }
+
+TEST(Bench, AFailedBenchLeavesOutAsItWasAndAStoresOwnFilesAndLinksAreRefused) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", R"({"name": "b", "runs": 1, "budget": {"evaluations": 100},
+    "problems": [{"plugin": "sphere", "params": {"dimension": 2}}], "optimizers": [{"plugin": "random_search"}]})");
+  const std::string m = "bench '" + (dir / "m.json").string() + "' --benchmark_min_time=0.01";
+  // A failed bench (its filter matches nothing) leaves an existing --out as it was.
+  test::write_file(dir / "t.json", "precious");
+  auto r = test::noisebench(m + " --benchmark_filter=no_such_benchmark --out '" + (dir / "t.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(test::read_file(dir / "t.json"), "precious");
+  // A results store's own files are refused, whatever the filter, and left as they were.
+  ASSERT_EQ(
+      test::noisebench("run '" + (dir / "m.json").string() + "' --out '" + (dir / "s").string() + "' -q").exit_code, 0);
+  const std::string runs = test::read_file(dir / "s" / "runs.jsonl");
+  ASSERT_FALSE(runs.empty());
+  for (const char* name : {"runs.jsonl", "cells.json", "matrix.json", "manifest.json"}) {
+    const std::string out = (dir / "s" / name).string();
+    std::string command = m;
+    command += " --out '";
+    command += out;
+    command += "'";
+    r = test::noisebench(command);
+    EXPECT_EQ(r.exit_code, 2) << name << "\n" << r.out;
+    EXPECT_EQ(r.out, "noisebench: error: bench: --out must not replace the results store's own " + std::string(name) +
+                         ", got '" + out + "' (name another file, e.g. '" +
+                         (dir / "s" / "bench" / "timing.json").string() + "')\n");
+  }
+  EXPECT_EQ(test::read_file(dir / "s" / "runs.jsonl"), runs);
+  // A symbolic link is refused, and what it points at is left as it was.
+  std::filesystem::create_symlink(dir / "s" / "runs.jsonl", dir / "link.json");
+  r = test::noisebench(m + " --out '" + (dir / "link.json").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: bench: --out must not be a symbolic link, got '" + (dir / "link.json").string() +
+                       "'\n");
+  EXPECT_EQ(test::read_file(dir / "s" / "runs.jsonl"), runs);
+  // Another name inside the store is written, and no temporary file is left.
+  r = test::noisebench(m + " --benchmark_filter=problem/ --out '" + (dir / "s" / "timing.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(json::parse(test::read_file(dir / "s" / "timing.json")).at("benchmarks").empty());
+  for (const auto& e : std::filesystem::directory_iterator(dir / "s")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}

@@ -121,9 +121,10 @@ TEST(Replay, UserMistakesAreUsageErrorsWithOneLine) {
       {"replay '" + s + "' --cell 0 --run 0",
        "noisebench: error: replay: cell 0 run 0: problem 'sphere': record failed: this problem cannot record an "
        "evaluation\n"},
-      {"replay '" + k + "' --cell 0 --run 0 --x nan,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
-       "noisebench: error: replay: cell 0 run 0: problem 'khepera': record failed: the candidate has a non-finite "
-       "weight\n"},
+      {"replay '" + k + "' --cell 0 --run 0 --x 0,nan,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+       "noisebench: error: replay: --x must hold finite numbers, got nan at position 2\n"},
+      {"replay '" + k + "' --cell 0 --run 1",
+       "noisebench: error: replay: --run must be < 1 (the runs per cell), got 1\n"},
       {"replay '" + k + "' --cell 0 --run 0 -o '" + dir.path().string() + "'",
        "noisebench: error: replay: -o must name a file, got the directory '" + dir.path().string() + "'\n"},
       {"replay '" + k + "' --cell 0 --run 0 -o '" + (dir / "no" / "x.json").string() + "'",

@@ -370,6 +370,13 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   const auto into = test::noisebench("merge " + q(dir / "a") + " " + q(dir.path()) + " --out " + q(dir / "mine"));
   EXPECT_EQ(into.exit_code, 2) << into.out;
   EXPECT_TRUE(fs::is_directory(dir / "mine"));
+  // A damaged manifest is refused before anything is written.
+  ASSERT_EQ(test::noisebench("run " + m + " --out " + q(dir / "a2") + " -q --shard 2/2").exit_code, 0);
+  test::write_file(dir / "a2" / "manifest.json", "zz");
+  const auto damaged = test::noisebench("merge " + q(dir / "a") + " " + q(dir / "a2") + " --out " + q(dir / "d"));
+  EXPECT_EQ(damaged.exit_code, 2) << damaged.out;
+  EXPECT_NE(damaged.out.find("manifest.json"), std::string::npos) << damaged.out;
+  EXPECT_FALSE(fs::exists(dir / "d")) << "nothing of a failed merge is left";
 }
 
 TEST(Scale, PluginFaultsFailOnlyTheirRuns) {

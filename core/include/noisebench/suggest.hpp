@@ -19,4 +19,14 @@ std::string closest(std::string_view name, const std::vector<std::string>& candi
 /// "; did you mean 'x'?" or "" when nothing is close.
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
+/// A name from the input (a key, a plugin name) for an error message, on
+/// one line: control characters escaped as in JSON (a newline as \n, a NUL
+/// as \u0000), invalid UTF-8 replaced, and a name longer than 56 characters
+/// cut, with its length: "abc... (100000 characters)".
+std::string show_name(std::string_view name);
+
+/// `key` as one reference token of a JSON pointer (RFC 6901: "~" as "~0",
+/// "/" as "~1"), shown as show_name shows names.
+std::string pointer_token(std::string_view key);
+
 }  // namespace noisebench

@@ -153,7 +153,8 @@ const char* function_name(int id) noexcept {
 std::string check(int id, int instance, int dimension, bool noisy) {
   if (noisy && (id < 101 || id > 130)) return fmt::format("function must be an integer in [101, 130], got {}", id);
   if (!noisy && (id < 1 || id > 24)) return fmt::format("function must be an integer in [1, 24], got {}", id);
-  if (instance < 1) return fmt::format("instance must be an integer >= 1, got {}", instance);
+  if (instance < 1 || instance > kMaxInstance)
+    return fmt::format("instance must be an integer in [1, {}], got {}", kMaxInstance, instance);
   if (dimension < 2 || dimension > kMaxDimension)
     return fmt::format("dimension must be an integer in [2, {}] (every bbob function needs D >= 2), got {}",
                        kMaxDimension, dimension);

@@ -29,6 +29,9 @@ namespace noisebench::bbob {
 /// Largest dimension accepted (the instance data grow as D^2; COCO's own C
 /// code stops at 44 for its rotated functions).
 inline constexpr int kMaxDimension = 1000;
+/// The largest instance: its seeds (function + 10000 instance, plus 1000000
+/// for the rotations) stay far inside the legacy generator's 32-bit range.
+inline constexpr int kMaxInstance = 100000;
 
 /// Short English name of a function id ("sphere", "rotated Rastrigin", ...).
 const char* function_name(int id) noexcept;
@@ -40,7 +43,7 @@ std::string check(int id, int instance, int dimension, bool noisy);
 /// One instance of one function.
 class Function {
  public:
-  /// `id` in 1-24 or 101-130, `instance` >= 1, `dimension` in [2, kMaxDimension].
+  /// `id` in 1-24 or 101-130, `instance` in [1, kMaxInstance], `dimension` in [2, kMaxDimension].
   /// Throws std::invalid_argument with check()'s message otherwise.
   Function(int id, int instance, int dimension);
 

@@ -61,7 +61,8 @@ Schema schema(bool noisy) {
   s.add(function);
   s.add(Param::integer("instance", 1,
                        "COCO instance number (x_opt, f_opt and rotations from seed function + 10000 instance)")
-            .at_least(1));
+            .at_least(1)
+            .at_most(kMaxInstance));
   s.add(Param::integer("dimension", 10, "number of variables (COCO's standard: 2, 3, 5, 10, 20, 40)")
             .at_least(2)
             .at_most(kMaxDimension));

@@ -15,6 +15,7 @@
 #include <noisebench/error.hpp>
 #include <noisebench/evaluation.hpp>
 #include <noisebench/matrix.hpp>
+#include <noisebench/results.hpp>
 #include <noisebench/version.hpp>
 
 #if defined(NOISEBENCH_HAVE_RAW_FUNCTIONS)
@@ -28,6 +29,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+
+#include <unistd.h>
 #include <set>
 
 namespace noisebench::cli {
@@ -196,14 +199,45 @@ void register_optimizer(const Registry& reg, const Matrix& m, const Cell& cell) 
 /// Google Benchmark's command line: the program name, the arguments this
 /// command does not know, and --out. Google Benchmark keeps pointers into
 /// it (the program name), so the caller keeps it until the benchmarks ran.
-std::vector<std::string> benchmark_arguments(const BenchOptions& o, const Globals& g) {
+std::vector<std::string> benchmark_arguments(const BenchOptions& o, const Globals& g, const std::string& out) {
   std::vector<std::string> args{g.argv.empty() ? "noisebench" : g.argv[0]};
   for (const auto& extra : o.benchmark_args) args.push_back(extra);
-  if (!o.out.empty()) {
-    args.push_back("--benchmark_out=" + o.out);
+  if (!out.empty()) {
+    args.push_back("--benchmark_out=" + out);
     args.push_back("--benchmark_out_format=json");
   }
   return args;
+}
+
+/// Refuses an --out that cannot be written or must not be replaced: a
+/// missing folder, a directory, a symbolic link, or one of a results
+/// store's own files (the timing file may live in a store, under another
+/// name). The file itself is written only once the benchmarks ran.
+void check_out(const std::string& given) {
+  namespace fs = std::filesystem;
+  const fs::path out(given);
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw ConfigError(fmt::format("bench: --out must be in an existing directory, got '{}' (no directory '{}')", given,
+                                  parent.string()));
+  }
+  if (fs::is_symlink(out, ec)) {
+    throw ConfigError(fmt::format("bench: --out must not be a symbolic link, got '{}'", given));
+  }
+  if (fs::is_directory(out, ec)) {
+    throw ConfigError(fmt::format("bench: --out must name a file, got the directory '{}'", given));
+  }
+  if (fs::exists(store_path(parent, StorePart::cells), ec) || fs::exists(store_path(parent, StorePart::runs), ec)) {
+    for (const StorePart part : {StorePart::matrix, StorePart::manifest, StorePart::cells, StorePart::runs,
+                                 StorePart::rejected, StorePart::lock}) {
+      if (out.filename() == store_path({}, part)) {
+        throw ConfigError(fmt::format(
+            "bench: --out must not replace the results store's own {}, got '{}' (name another file, e.g. '{}')",
+            store_part_name(part), given, (parent / "bench" / "timing.json").string()));
+      }
+    }
+  }
 }
 
 /// benchmark::Initialize on `args`. ConfigError on a flag it refuses.
@@ -269,20 +303,23 @@ int bench_command(const BenchOptions& o, const Globals& g) {
   namespace fs = std::filesystem;
   const auto reg = g.registry();
   const Matrix m = load_matrix(o.matrix, *reg);
+  // Google Benchmark would print its own message and exit 1 after the runs,
+  // and it empties the file before running: it writes a temporary file
+  // beside --out instead, renamed into place once the benchmarks ran, so
+  // that a failed or interrupted bench leaves the file as it was.
+  std::string tmp;
   if (!o.out.empty()) {
-    // Google Benchmark would print its own message and exit 1 after the runs.
-    const fs::path out(o.out);
-    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(parent, ec)) {
-      throw ConfigError(fmt::format("bench: --out must be in an existing directory, got '{}' (no directory '{}')",
-                                    o.out, parent.string()));
-    }
-    if (fs::is_directory(out, ec)) {
-      throw ConfigError(fmt::format("bench: --out must name a file, got the directory '{}'", o.out));
-    }
+    check_out(o.out);
+    tmp = o.out + fmt::format(".tmp.{}", ::getpid());
   }
-  std::vector<std::string> args = benchmark_arguments(o, g);
+  struct RemoveTmp {
+    const std::string& path;
+    ~RemoveTmp() {
+      std::error_code ec;
+      if (!path.empty()) fs::remove(path, ec);
+    }
+  } remove_tmp{tmp};
+  std::vector<std::string> args = benchmark_arguments(o, g, tmp);
   initialise_benchmark(args);
   for (auto b : o.batches) {
     if (b < 1) throw ConfigError(fmt::format("bench: --batch must be >= 1, got {}", b));
@@ -294,6 +331,14 @@ int bench_command(const BenchOptions& o, const Globals& g) {
   if (ran == 0) {
     throw ConfigError(
         "bench: no benchmark ran: --benchmark_filter matched none (or is not a valid regular expression)");
+  }
+  if (!tmp.empty()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(tmp, ec)) {
+      throw ConfigError(fmt::format("bench: cannot write --out '{}': Google Benchmark wrote no file", o.out));
+    }
+    fs::rename(tmp, o.out, ec);
+    if (ec) throw ConfigError(fmt::format("bench: cannot write --out '{}': {}", o.out, ec.message()));
   }
   return kExitOk;
 }

@@ -73,7 +73,7 @@ int describe_command(const DescribeOptions& o, const Globals& g) {
   if (c == nullptr) {
     std::vector<std::string> all;
     for (const auto* x : reg->components()) all.push_back(x->name);
-    throw ConfigError(fmt::format("describe: unknown component '{}'{}", o.name, did_you_mean(o.name, all)));
+    throw ConfigError(fmt::format("describe: unknown component '{}'{}", show_name(o.name), did_you_mean(o.name, all)));
   }
   if (o.json) {
     std::cout << component_json(*c).dump(2) << "\n";

@@ -166,13 +166,11 @@ void print_outcome(const std::vector<fs::path>& dirs, const fs::path& out, const
   }
 }
 
-/// Removes `dir` when it holds nothing but the lock a refused merge left.
-void remove_if_only_the_lock(const fs::path& dir) {
+/// Removes the output directory a failed merge created, with whatever it
+/// wrote there (it held the lock, so nothing else wrote into it).
+void remove_created(const fs::path& dir) {
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().filename() != ".lock") return;
-  }
-  if (!ec) fs::remove_all(dir, ec);
+  fs::remove_all(dir, ec);
 }
 
 void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
@@ -182,6 +180,9 @@ void write_merged(const std::vector<std::string>& inputs, const fs::path& out, b
   writer.refuse_links();
   std::vector<StoreText> texts;
   const std::size_t skipped = read_runs_of(dirs, skip_bad, texts);
+  // Every manifest is read again below, once writing has begun: a damaged
+  // one is refused now, before anything is written.
+  for (const auto& dir : dirs) ResultsStore::read_document(dir, StorePart::manifest);
   writer.begin();
   Tally tally;
   for (std::size_t i = 0; i < dirs.size(); ++i) merge_one(dirs, i, texts[i], writer, tally);
@@ -190,14 +191,14 @@ void write_merged(const std::vector<std::string>& inputs, const fs::path& out, b
 }
 
 void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
-  // A merge refused before it writes (another matrix, a missing input, not
-  // a store) leaves no output directory behind that it created.
+  // A merge that fails (another matrix, a missing input, not a store, a
+  // damaged file) leaves no output directory behind that it created.
   std::error_code ec;
   const bool existed = fs::exists(out, ec);
   try {
     write_merged(inputs, out, skip_bad, g);
   } catch (...) {
-    if (!existed) remove_if_only_the_lock(out);
+    if (!existed) remove_created(out);
     throw;
   }
 }

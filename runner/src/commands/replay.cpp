@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iostream>
 
@@ -78,6 +80,16 @@ int replay_command(const ReplayOptions& o, const Globals& g) {
   }
   const auto& problem = cells.at(o.cell).at("problem");
   std::vector<double> x = o.x;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (!std::isfinite(x[k])) {
+      throw ConfigError(fmt::format("replay: --x must hold finite numbers, got {} at position {}", x[k], k + 1));
+    }
+  }
+  if (x.empty() && doc.contains("runs") && doc.at("runs").is_number_integer() &&
+      o.run >= doc.at("runs").get<std::int64_t>()) {
+    throw ConfigError(fmt::format("replay: --run must be < {} (the runs per cell), got {}",
+                                  doc.at("runs").get<std::int64_t>(), o.run));
+  }
   if (x.empty()) {
     for (const auto& r : ResultsStore::read_runs(dir, {o.skip_bad, nullptr})) {
       // The controller the run's assessed value belongs to, where the

@@ -9,8 +9,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -51,6 +55,23 @@ std::vector<std::int64_t> budget_list(const std::string& text) {
   return b;
 }
 
+/// Whether `name` is an executable file: a path when it holds a '/', else a
+/// program found on PATH.
+bool executable(const std::string& name) {
+  namespace fs = std::filesystem;
+  const auto runs = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (name.find('/') != std::string::npos) return runs(name);
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (runs(fs::path(dir.empty() ? "." : dir) / name)) return true;
+  }
+  return false;
+}
+
 /// The report library's options from the command's.
 reports::ReportOptions report_options(const ReportOptions& o) {
   reports::ReportOptions options;
@@ -58,12 +79,17 @@ reports::ReportOptions report_options(const ReportOptions& o) {
   options.alpha = o.alpha;
   options.skip_bad = o.skip_bad;
   options.figures.render = !o.no_figures;
+  // A gnuplot named on the command line must exist; the default one,
+  // missing, only leaves the images out (the report says so).
+  if (o.gnuplot != ReportOptions{}.gnuplot && !o.no_figures && !executable(o.gnuplot)) {
+    throw ConfigError(fmt::format("report: --gnuplot must name an executable program, got '{}'", o.gnuplot));
+  }
   options.figures.gnuplot = o.gnuplot;
   options.anytime_views = !o.no_anytime;
-  if (o.jobs != -1) {
-    if (o.jobs < 1) throw ConfigError(fmt::format("report: --jobs must be >= 1, got {}", o.jobs));
-    options.figures.processes = static_cast<unsigned>(o.jobs);
-    options.threads = static_cast<unsigned>(o.jobs);
+  if (o.jobs) {
+    if (*o.jobs < 1) throw ConfigError(fmt::format("report: --jobs must be >= 1, got {}", *o.jobs));
+    options.figures.processes = static_cast<unsigned>(*o.jobs);
+    options.threads = static_cast<unsigned>(*o.jobs);
   }
   if (o.per_decade != -1) options.anytime.per_decade = o.per_decade;
   if (!o.target_range.empty()) {

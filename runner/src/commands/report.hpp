@@ -4,6 +4,7 @@
 
 #include "commands/commands.hpp"
 
+#include <optional>
 #include <string>
 
 namespace noisebench::cli {
@@ -19,7 +20,7 @@ struct ReportOptions {
   int per_decade = -1;  ///< -1: not given
   std::string target_range, targets, budgets;
   bool no_anytime = false;
-  int jobs = -1;  ///< -1: not given (every core)
+  std::optional<int> jobs;  ///< not given: every core
   bool skip_bad = false;
 };
 

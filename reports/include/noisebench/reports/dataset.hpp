@@ -48,6 +48,17 @@ struct TracePoint {
   double true_value = 0, believed = 0, population_mean = 0, positions_mean = 0;  ///< NaN when empty
 };
 
+/// What one robot of a trajectory did: how far it went and, when the file
+/// has them, which way it drove and how much it turned.
+struct Motion {
+  double path = 0;  ///< length of the path, in the file's units
+  /// Steps whose two wheel speeds (`wheel_speeds`) sum to more than 0 and
+  /// to less than 0, and the changes of that sign from one such step to the
+  /// next: -1 when the file has no wheel speeds.
+  int forward_steps = -1, backward_steps = -1, reversals = -1;
+  double turn = -1;  ///< sum of |heading change| per step, radians; -1 without `heading`
+};
+
 /// A robot trajectory file: the arena outline and one path per robot.
 struct Trajectory {
   std::filesystem::path file;                    ///< relative to the results directory
@@ -55,7 +66,13 @@ struct Trajectory {
   std::vector<std::vector<std::pair<double, double>>> obstacles;
   std::vector<std::vector<std::pair<double, double>>> robots;
   std::vector<std::string> roles;  ///< per robot ("candidate", "obstacle", ...; may be empty)
+  std::vector<Motion> motion;      ///< per robot
+  bool metres = false;             ///< the Khepera plugin's format: positions in metres
 };
+
+/// A robot's motion from its path, and from `wheel_speeds` ([[left, right]
+/// per step]) and `heading` (radians per pose) when `robot` has them.
+Motion motion_of(const nlohmann::json& robot, const std::vector<std::pair<double, double>>& path);
 
 /// A Google Benchmark JSON output file found in the results directory.
 struct BenchmarkFile {

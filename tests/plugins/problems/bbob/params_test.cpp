@@ -28,7 +28,14 @@ TEST(BbobParams, OutOfRangeValuesAreRefusedWithTheAllowedRange) {
       {"bbob", {{"function", 25}}, "bbob: function must be an integer in [1, 24], got 25"},
       {"bbob_noisy", {{"function", 100}}, "bbob_noisy: function must be an integer in [101, 130], got 100"},
       {"bbob_noisy", {{"function", 131}}, "bbob_noisy: function must be an integer in [101, 130], got 131"},
-      {"bbob", {{"function", 3}, {"instance", 0}}, "bbob: instance must be an integer >= 1, got 0"},
+      {"bbob", {{"function", 3}, {"instance", 0}}, "bbob: instance must be an integer in [1, 100000], got 0"},
+      // Not wrapped to 32 bits (2^32 + 1 would be instance 1).
+      {"bbob",
+       {{"function", 3}, {"instance", 4294967297LL}},
+       "bbob: instance must be an integer in [1, 100000], got 4294967297"},
+      {"bbob_noisy",
+       {{"function", 101}, {"instance", 100001}},
+       "bbob_noisy: instance must be an integer in [1, 100000], got 100001"},
       {"bbob", {{"function", 3}, {"dimension", 1}}, "bbob: dimension must be an integer in [2, 1000], got 1"},
       {"bbob_noisy",
        {{"function", 122}, {"dimension", 1}},
@@ -56,7 +63,9 @@ TEST(BbobParams, TheConstructorsRefuseTheSameValues) {
     return "(no error)";
   };
   EXPECT_EQ(message([] { BbobProblem(0, 1, 10); }), "bbob: function must be an integer in [1, 24], got 0");
-  EXPECT_EQ(message([] { BbobProblem(24, 0, 10); }), "bbob: instance must be an integer >= 1, got 0");
+  EXPECT_EQ(message([] { BbobProblem(24, 0, 10); }), "bbob: instance must be an integer in [1, 100000], got 0");
+  EXPECT_EQ(message([] { BbobProblem(24, 100001, 10); }),
+            "bbob: instance must be an integer in [1, 100000], got 100001");
   EXPECT_EQ(message([] { BbobProblem(24, 1, 1); }),
             "bbob: dimension must be an integer in [2, 1000] (every bbob function needs D >= 2), got 1");
   EXPECT_EQ(message([] { BbobNoisyProblem(24, 1, 10); }),
