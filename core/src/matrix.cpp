@@ -301,10 +301,21 @@ std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string&
   if (!(count <= static_cast<double>(kMaxValues))) {
     ctx.fail(at, field, fmt::format("expand to at most {} values", kMaxValues), v);
   }
+  // Decimal from and step (0.1, 2.5): count in units of their last decimal
+  // place, so that 0 + 3 x 0.1 is the double nearest 0.3, not
+  // 0.30000000000000004 (a value above `to`, and in the label).
+  double scale = 1;
+  for (int d = 0; d <= 12; ++d, scale *= 10) {
+    const auto whole = [&](double x) { return std::abs(x * scale - std::round(x * scale)) <= 1e-6; };
+    if (whole(from) && whole(by)) break;
+  }
+  const bool decimal = scale <= 1e12;
   std::vector<json> out;
   for (std::int64_t k = 0; k < static_cast<std::int64_t>(count); ++k) {
     if (integral) {
       out.emplace_back(v.at("from").get<std::int64_t>() + k * step.get<std::int64_t>());
+    } else if (decimal) {
+      out.emplace_back((std::round(from * scale) + static_cast<double>(k) * std::round(by * scale)) / scale);
     } else {
       out.emplace_back(from + static_cast<double>(k) * by);
     }

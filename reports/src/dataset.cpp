@@ -352,11 +352,8 @@ class ProblemFacts {
 ResultsData load_results(const fs::path& dir, const Registry* registry, bool skip_bad) {
   ResultsData d;
   d.dir = dir;
-  const json cells = read_optional_part(dir, StorePart::cells);
-  if (!cells.is_object() || !cells.contains("cells")) {
-    throw ConfigError(fmt::format("{}: must be a results directory ({} missing or unreadable)", dir.string(),
-                                  store_part_name(StorePart::cells)));
-  }
+  // Missing, malformed, or not the store's cells: the reason, in one line.
+  const json cells = ResultsStore::read_cells(dir);
   d.matrix = read_optional_part(dir, StorePart::matrix);
   d.manifest = read_optional_part(dir, StorePart::manifest);
   d.runs_expected = cells.value("runs", 0);

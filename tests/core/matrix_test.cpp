@@ -69,6 +69,18 @@ TEST(Matrix, SweepRangesExpandToEveryValue) {
   const Matrix mn = Matrix::from_json(n, "m.json", test::bundled());
   ASSERT_EQ(mn.cells.size(), 5u);
   EXPECT_EQ(mn.cells[4].noise.layers[0].params.at("sigma"), 1.0);
+
+  // Decimal steps give the decimal values, never one above `to`.
+  n["noise"][0]["sweep"]["sigma"] = json::parse(R"({"from": 0, "to": 0.3, "step": 0.1})");
+  const Matrix md = Matrix::from_json(n, "m.json", test::bundled());
+  ASSERT_EQ(md.cells.size(), 4u);
+  EXPECT_EQ(md.cells[3].noise.layers[0].params.at("sigma").get<double>(), 0.3);
+  EXPECT_EQ(md.cells[3].noise.label, "gaussian(sigma=0.3)");
+  n["noise"][0]["sweep"]["sigma"] = json::parse(R"({"from": 0.05, "to": 0.35, "step": 0.15})");
+  const Matrix me = Matrix::from_json(n, "m.json", test::bundled());
+  ASSERT_EQ(me.cells.size(), 3u);
+  EXPECT_EQ(me.cells[1].noise.label, "gaussian(sigma=0.2)");
+  EXPECT_EQ(me.cells[2].noise.label, "gaussian(sigma=0.35)");
 }
 
 TEST(Matrix, SweepRangeErrors) {

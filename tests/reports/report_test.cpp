@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <cmath>
 #include <map>
 #include <regex>
@@ -144,6 +146,19 @@ TEST(Report, RejectsADirectoryWithoutResults) {
   const fs::path empty = fs::temp_directory_path() / "noisebench-reports-test-empty";
   fs::create_directories(empty);
   EXPECT_EQ(run(std::string("'") + NOISEBENCH_TEST_BINARY + "' report '" + empty.string() + "'", out), 2) << out;
-  EXPECT_NE(out.find("must be a results directory"), std::string::npos) << out;
+  EXPECT_NE(out.find(empty.string() + ": no cells.json: not a results directory"), std::string::npos) << out;
+  // A damaged cells.json is named with what is wrong in it, not as missing.
+  std::ofstream(empty / "cells.json") << "{\"cells\":";
+  EXPECT_EQ(run(std::string("'") + NOISEBENCH_TEST_BINARY + "' report '" + empty.string() + "'", out), 2) << out;
+  EXPECT_NE(out.find((empty / "cells.json").string() + ": malformed JSON"), std::string::npos) << out;
+  std::ofstream(empty / "cells.json") << "[]";
+  EXPECT_EQ(run(std::string("'") + NOISEBENCH_TEST_BINARY + "' export '" + empty.string() + "' --format csv --out '" +
+                    (empty / "csv").string() + "'",
+                out),
+            2)
+      << out;
+  EXPECT_NE(out.find((empty / "cells.json").string() + ": cells must be an array of the store's cells"),
+            std::string::npos)
+      << out;
   fs::remove_all(empty);
 }
