@@ -67,7 +67,7 @@ std::string show_name(std::string_view name) {
   std::size_t cut = kKeep;
   while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
   if (const auto esc = s.rfind('\\', cut); esc != std::string::npos && cut - esc < 6) cut = esc;
-  return fmt::format("{}... ({} characters)", s.substr(0, cut), name.size());
+  return fmt::format("{}... ({} bytes)", s.substr(0, cut), name.size());
 }
 
 std::string pointer_token(std::string_view key) {

@@ -430,11 +430,11 @@ TEST(Matrix, NamesFromTheInputAreShownOnOneLineCutAndInPointerForm) {
   d = base();
   d["problems"][0]["plugin"] = std::string(100000, 'q');
   EXPECT_EQ(error_of(d),
-            "m.json: unknown problem '" + std::string(56, 'q') + "... (100000 characters)' (at /problems/0/plugin)");
+            "m.json: unknown problem '" + std::string(56, 'q') + "... (100000 bytes)' (at /problems/0/plugin)");
   d = base();
   d[std::string(1000, 'k')] = 1;
-  EXPECT_EQ(error_of(d), "m.json: unknown field '" + std::string(56, 'k') + "... (1000 characters)' (at /" +
-                             std::string(56, 'k') + "... (1000 characters))");
+  EXPECT_EQ(error_of(d), "m.json: unknown field '" + std::string(56, 'k') + "... (1000 bytes)' (at /" +
+                             std::string(56, 'k') + "... (1000 bytes))");
   // Pointers escape '~' and '/' (RFC 6901).
   d = base();
   d["a/b~c"] = 1;

@@ -116,8 +116,8 @@ TEST(Bench, AFailedBenchLeavesOutAsItWasAndAStoresOwnFilesAndLinksAreRefused) {
     r = test::noisebench(command);
     EXPECT_EQ(r.exit_code, 2) << name << "\n" << r.out;
     EXPECT_EQ(r.out, "noisebench: error: bench: --out must not replace the results store's own " + std::string(name) +
-                         ", got '" + out + "' (name another file, e.g. '" +
-                         (dir / "s" / "bench" / "timing.json").string() + "')\n");
+                         ", got '" + out + "' (name another file, e.g. '" + (dir / "s" / "timing.json").string() +
+                         "')\n");
   }
   EXPECT_EQ(test::read_file(dir / "s" / "runs.jsonl"), runs);
   // A symbolic link is refused, and what it points at is left as it was.

@@ -21,8 +21,8 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 
 /// A name from the input (a key, a plugin name) for an error message, on
 /// one line: control characters escaped as in JSON (a newline as \n, a NUL
-/// as \u0000), invalid UTF-8 replaced, and a name longer than 56 characters
-/// cut, with its length: "abc... (100000 characters)".
+/// as \u0000), invalid UTF-8 replaced, and a name of more than 59 bytes,
+/// once escaped, cut to 56 with its length: "abc... (100000 bytes)".
 std::string show_name(std::string_view name);
 
 /// `key` as one reference token of a JSON pointer (RFC 6901: "~" as "~0",

@@ -29,9 +29,9 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include <unistd.h>
-#include <set>
 
 namespace noisebench::cli {
 
@@ -234,7 +234,7 @@ void check_out(const std::string& given) {
       if (out.filename() == store_path({}, part)) {
         throw ConfigError(fmt::format(
             "bench: --out must not replace the results store's own {}, got '{}' (name another file, e.g. '{}')",
-            store_part_name(part), given, (parent / "bench" / "timing.json").string()));
+            store_part_name(part), given, (parent / "timing.json").string()));
       }
     }
   }
