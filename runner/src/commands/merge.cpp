@@ -166,15 +166,30 @@ void print_outcome(const std::vector<fs::path>& dirs, const fs::path& out, const
   }
 }
 
-/// Removes the output directory a failed merge created, with whatever it
-/// wrote there (it held the lock, so nothing else wrote into it).
-void remove_created(const fs::path& dir) {
+/// Removes what a failed merge wrote into the directory it created, while
+/// it still holds the directory's lock (so nothing else wrote there): every
+/// entry but the lock file.
+void remove_written(const fs::path& dir) {
   std::error_code ec;
-  fs::remove_all(dir, ec);
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() != store_part_name(StorePart::lock)) entries.push_back(e.path());
+  }
+  for (const auto& e : entries) fs::remove_all(e, ec);
 }
 
-void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
-  StoreWriter writer(out, "merge");
+/// Removes `dir` when it holds nothing but the lock a failed merge left.
+void remove_if_only_the_lock(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename() != store_part_name(StorePart::lock)) return;
+  }
+  if (!ec) fs::remove_all(dir, ec);
+}
+
+/// Every input into `writer`'s store.
+void merge_into(StoreWriter& writer, const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad,
+                const Globals& g) {
   const std::vector<fs::path> dirs(inputs.begin(), inputs.end());
   const Shared shared = read_shared(dirs);
   writer.refuse_links();
@@ -190,15 +205,26 @@ void write_merged(const std::vector<std::string>& inputs, const fs::path& out, b
   print_outcome(dirs, out, shared.cells, skipped, tally, g);
 }
 
+void write_merged(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g,
+                  bool created) {
+  StoreWriter writer(out, "merge");
+  try {
+    merge_into(writer, inputs, out, skip_bad, g);
+  } catch (...) {
+    if (created) remove_written(out);
+    throw;
+  }
+}
+
 void merge_stores(const std::vector<std::string>& inputs, const fs::path& out, bool skip_bad, const Globals& g) {
   // A merge that fails (another matrix, a missing input, not a store, a
   // damaged file) leaves no output directory behind that it created.
   std::error_code ec;
   const bool existed = fs::exists(out, ec);
   try {
-    write_merged(inputs, out, skip_bad, g);
+    write_merged(inputs, out, skip_bad, g, !existed);
   } catch (...) {
-    if (!existed) remove_created(out);
+    if (!existed) remove_if_only_the_lock(out);
     throw;
   }
 }
