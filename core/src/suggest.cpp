@@ -50,7 +50,30 @@ std::string closest(std::string_view name, const std::vector<std::string>& candi
       best = c;
     }
   }
-  return best;
+  if (!best.empty() || key.size() < 3) return best;
+  // A part of a longer name ("gauss" for gaussian, "bobyqa" for
+  // nlopt_bobyqa, "nelder_mead" for nlopt_neldermead): the one candidate
+  // that starts with it, else the one that contains it, '_' and '-' aside.
+  const auto bare = [](std::string s) {
+    std::erase_if(s, [](char c) { return c == '_' || c == '-'; });
+    return s;
+  };
+  const std::string part = bare(key);
+  if (part.empty()) return {};
+  for (const bool prefix : {true, false}) {
+    std::string only;
+    int found = 0;
+    for (const auto& c : candidates) {
+      const std::string b = bare(lower(c));
+      if (prefix ? b.starts_with(part) : b.find(part) != std::string::npos) {
+        only = c;
+        ++found;
+      }
+    }
+    if (found == 1) return only;
+    if (found > 1) return {};
+  }
+  return {};
 }
 
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {

@@ -1,5 +1,6 @@
 // Targets, ERT with restart-simulated bootstrap ranges, runtime ECDFs (anytime.hpp).
 #include <noisebench/error.hpp>
+#include <noisebench/params.hpp>
 #include <noisebench/reports/anytime.hpp>
 
 #include <fmt/format.h>
@@ -16,11 +17,6 @@ namespace {
 
 [[noreturn]] void bad(const std::string& subject, const std::string& field, const std::string& rule, const json& v) {
   throw ConfigError(fmt::format("{}: {} must {}, got {}", subject, field, rule, v.dump()));
-}
-
-double number(const json& v, const std::string& subject, const std::string& field) {
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(subject, field, "be a finite number", v);
-  return v.get<double>();
 }
 
 /// Uniform index in [0, n) from a 64-bit generator (Lemire's multiply-shift;
@@ -51,50 +47,92 @@ void validate_anytime_options(const AnytimeOptions& o, const std::string& subjec
   if (o.bootstrap_samples < 10) bad(subject, "bootstrap samples", "be at least 10", o.bootstrap_samples);
 }
 
+namespace {
+
+/// The matrix's form of a refusal: "m.json: report.budgets must hold
+/// positive integers, got 0 (at /report/budgets/0)".
+[[noreturn]] void bad_at(const std::string& file, const std::string& pointer, const std::string& rule, const json& v) {
+  // The field is the pointer without array indices: report.budgets.
+  std::string field;
+  std::size_t start = 1;
+  while (start <= pointer.size()) {
+    const std::size_t end = std::min(pointer.find('/', start), pointer.size());
+    const std::string token = pointer.substr(start, end - start);
+    if (token.find_first_not_of("0123456789") != std::string::npos) field += (field.empty() ? "" : ".") + token;
+    start = end + 1;
+  }
+  throw ConfigError(fmt::format("{}: {} must {}, got {} (at {})", file, field, rule, show_value(v), pointer));
+}
+
+double number_at(const json& v, const std::string& file, const std::string& pointer) {
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad_at(file, pointer, "be a finite number", v);
+  return v.get<double>();
+}
+
+}  // namespace
+
 AnytimeOptions parse_anytime_options(const json& report, const std::string& file, AnytimeOptions o) {
   if (report.is_null()) return o;
-  const std::string subject = file;
-  if (!report.is_object()) bad(subject, "report", "be an object", report);
+  if (!report.is_object()) bad_at(file, "/report", "be an object", report);
   for (const auto& [k, v] : report.items()) {
     if (k != "targets" && k != "budgets") {
-      throw ConfigError(fmt::format("{}: unknown field '{}' at /report (allowed: targets, budgets)", subject, k));
+      throw ConfigError(fmt::format("{}: unknown field '{}' at /report (allowed: targets, budgets)", file, k));
     }
   }
   if (report.contains("targets")) {
     const json& t = report.at("targets");
-    if (!t.is_object()) bad(subject, "report/targets", "be an object", t);
+    if (!t.is_object()) bad_at(file, "/report/targets", "be an object", t);
     for (const auto& [k, v] : t.items()) {
       if (k != "per_decade" && k != "from" && k != "to" && k != "values") {
-        throw ConfigError(fmt::format(
-            "{}: unknown field '{}' at /report/targets (allowed: per_decade, from, to, values)", subject, k));
+        throw ConfigError(
+            fmt::format("{}: unknown field '{}' at /report/targets (allowed: per_decade, from, to, values)", file, k));
       }
+    }
+    if (t.contains("values") && (t.contains("per_decade") || t.contains("from") || t.contains("to"))) {
+      bad_at(file, "/report/targets", "give either values or the grid's per_decade, from and to, not both", t);
     }
     if (t.contains("per_decade")) {
       const json& v = t.at("per_decade");
-      if (!v.is_number_integer()) bad(subject, "report/targets/per_decade", "be an integer", v);
+      if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > 100) {
+        bad_at(file, "/report/targets/per_decade", "be an integer in [1, 100]", v);
+      }
       o.per_decade = v.get<int>();
     }
-    if (t.contains("from")) o.from_exponent = number(t.at("from"), subject, "report/targets/from");
-    if (t.contains("to")) o.to_exponent = number(t.at("to"), subject, "report/targets/to");
+    if (t.contains("from")) o.from_exponent = number_at(t.at("from"), file, "/report/targets/from");
+    if (t.contains("to")) o.to_exponent = number_at(t.at("to"), file, "/report/targets/to");
+    if (o.from_exponent < o.to_exponent) {
+      const bool to_given = t.contains("to");
+      bad_at(
+          file, to_given ? "/report/targets/to" : "/report/targets/from",
+          to_given
+              ? fmt::format("be <= from ({}): the grid runs from the larger to the smaller exponent", o.from_exponent)
+              : fmt::format("be >= to ({}): the grid runs from the larger to the smaller exponent", o.to_exponent),
+          to_given ? t.at("to") : t.at("from"));
+    }
     if (t.contains("values")) {
       const json& v = t.at("values");
-      if (!v.is_array() || v.empty()) bad(subject, "report/targets/values", "be a non-empty array of numbers", v);
+      if (!v.is_array() || v.empty()) bad_at(file, "/report/targets/values", "be a non-empty array of numbers", v);
       o.absolute.clear();
-      for (const auto& x : v) o.absolute.push_back(number(x, subject, "report/targets/values"));
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        o.absolute.push_back(number_at(v[i], file, fmt::format("/report/targets/values/{}", i)));
+      }
     }
   }
   if (report.contains("budgets")) {
     const json& b = report.at("budgets");
-    if (!b.is_array() || b.empty()) bad(subject, "report/budgets", "be a non-empty array of evaluation counts", b);
+    if (!b.is_array() || b.empty()) bad_at(file, "/report/budgets", "be a non-empty array of evaluation counts", b);
     o.budgets.clear();
-    for (const auto& x : b) {
-      if (!x.is_number_integer() || x.get<std::int64_t>() < 1) {
-        bad(subject, "report/budgets", "hold positive integers", x);
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const json& x = b[i];
+      const std::string at = fmt::format("/report/budgets/{}", i);
+      if (!x.is_number_integer() || x.get<std::int64_t>() < 1) bad_at(file, at, "hold positive integers", x);
+      if (std::find(o.budgets.begin(), o.budgets.end(), x.get<std::int64_t>()) != o.budgets.end()) {
+        bad_at(file, at, "hold each budget once", x);
       }
       o.budgets.push_back(x.get<std::int64_t>());
     }
   }
-  validate_anytime_options(o, subject + ": report");
+  validate_anytime_options(o, file + ": report");
   return o;
 }
 

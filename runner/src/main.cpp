@@ -15,17 +15,20 @@
 #include "commands/run.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/suggest.hpp>
 #include <noisebench/version.hpp>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <string_view>
 #include <string>
 
 namespace {
@@ -253,6 +256,24 @@ bool is_user_path_error(const std::filesystem::filesystem_error& e) {
          err == ENOTDIR || err == EISDIR || err == EEXIST || err == ELOOP || err == ENOENT;
 }
 
+/// "unknown command 'valdate'; did you mean 'validate'?" when the first
+/// word after the global options names no command; else "".
+std::string unknown_command(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--plugin-dir") {
+      ++i;  // its value
+      continue;
+    }
+    if (a.starts_with("-")) continue;
+    if (std::find(names.begin(), names.end(), a) != names.end()) return "";
+    return fmt::format("unknown command '{}'{}", noisebench::show_name(a), noisebench::did_you_mean(a, names));
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -279,6 +300,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const std::string unknown = unknown_command(app, argc, argv); !unknown.empty()) {
+      std::fprintf(stderr, "noisebench: error: %s (see noisebench --help)\n", unknown.c_str());
+      return kExitUsage;
+    }
     std::fprintf(stderr, "noisebench: error: %s (see noisebench --help)\n", e.what());
     return kExitUsage;
   } catch (const noisebench::ConfigError& e) {

@@ -184,14 +184,31 @@ TEST(Anytime, ReportOptionsFromTheMatrix) {
     return std::string("no error");
   };
   EXPECT_EQ(message(R"({"target": {}})"), "m.json: unknown field 'target' at /report (allowed: targets, budgets)");
-  EXPECT_EQ(message(R"({"targets": {"per_decade": 2.5}})"),
-            "m.json: report/targets/per_decade must be an integer, got 2.5");
-  EXPECT_EQ(message(R"({"budgets": [0]})"), "m.json: report/budgets must hold positive integers, got 0");
+  EXPECT_EQ(
+      message(R"({"targets": {"per_decade": 2.5}})"),
+      "m.json: report.targets.per_decade must be an integer in [1, 100], got 2.5 (at /report/targets/per_decade)");
+  EXPECT_EQ(
+      message(R"({"targets": {"per_decade": 1e30}})"),
+      "m.json: report.targets.per_decade must be an integer in [1, 100], got 1e+30 (at /report/targets/per_decade)");
+  EXPECT_EQ(message(R"({"targets": {"per_decade": 0}})"),
+            "m.json: report.targets.per_decade must be an integer in [1, 100], got 0 (at /report/targets/per_decade)");
+  EXPECT_EQ(message(R"({"budgets": [10, 0]})"),
+            "m.json: report.budgets must hold positive integers, got 0 (at /report/budgets/1)");
+  EXPECT_EQ(message(R"({"budgets": [1000, 10, 10]})"),
+            "m.json: report.budgets must hold each budget once, got 10 (at /report/budgets/2)");
   EXPECT_EQ(message(R"({"targets": {"values": []}})"),
-            "m.json: report/targets/values must be a non-empty array of numbers, got []");
+            "m.json: report.targets.values must be a non-empty array of numbers, got [] (at /report/targets/values)");
+  EXPECT_EQ(message(R"({"targets": {"values": [1, "x"]}})"),
+            "m.json: report.targets.values must be a finite number, got \"x\" (at /report/targets/values/1)");
+  EXPECT_EQ(message(R"({"targets": {"values": [1], "per_decade": 3}})"),
+            "m.json: report.targets must give either values or the grid's per_decade, from and to, not both, got "
+            "{\"per_decade\":3,\"values\":[1]} (at /report/targets)");
   EXPECT_EQ(message(R"({"targets": {"from": -9}})"),
-            "m.json: report: target range must go from a larger to a smaller delta-f exponent (e.g. 2 to -8), got "
-            "[-9.0,-8.0]");
+            "m.json: report.targets.from must be >= to (-8): the grid runs from the larger to the smaller exponent, "
+            "got -9 (at /report/targets/from)");
+  EXPECT_EQ(message(R"({"targets": {"from": -8, "to": 2}})"),
+            "m.json: report.targets.to must be <= from (-8): the grid runs from the larger to the smaller exponent, "
+            "got 2 (at /report/targets/to)");
 }
 
 TEST(Anytime, BbobGroupsFromCellParams) {

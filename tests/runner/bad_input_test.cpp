@@ -113,15 +113,15 @@ TEST(BadInput, TheReportSectionIsCheckedBeforeAnyRun) {
   // matrix is, not after the last run.
   json d = good();
   d["report"] = json::parse(R"({"budgets": [-1, "x"]})");
-  expect_refused(d.dump(), "FILE: report/budgets must hold positive integers, got -1");
+  expect_refused(d.dump(), "FILE: report.budgets must hold positive integers, got -1 (at /report/budgets/0)");
   d["report"] = json::parse(R"({"targets": {"per_decade": 0}})");
   test::TempDir dir;
   test::write_file(dir / "m.json", d.dump());
   const auto r = test::noisebench("validate '" + (dir / "m.json").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_EQ(r.out.rfind("noisebench: error: " + (dir / "m.json").string() + ": report: targets per decade must ", 0),
-            0u)
-      << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: " + (dir / "m.json").string() +
+                       ": report.targets.per_decade must be an integer in [1, 100], got 0 (at "
+                       "/report/targets/per_decade)\n");
 }
 
 TEST(BadInput, WrongType) {
@@ -218,6 +218,10 @@ TEST(BadInput, ResumeWithAnotherMatrixIsRefused) {
 TEST(BadInput, UnknownCommandAndMissingArgument) {
   auto r = test::noisebench("frobnicate");
   EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: unknown command 'frobnicate' (see noisebench --help)\n");
+  r = test::noisebench("-q valdate m.json");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: unknown command 'valdate'; did you mean 'validate'? (see noisebench --help)\n");
   r = test::noisebench("run");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("matrix is required"), std::string::npos) << r.out;

@@ -60,6 +60,11 @@ TEST(CheckPluginCommand, ParamsSelectAFaultyMode) {
   EXPECT_NE(bad.out.find("FAIL faulty: evaluate: problem 'faulty': evaluate failed: faulty: evaluate threw on purpose"),
             std::string::npos)
       << bad.out;
+  // The create line says which parameters the instance was made with.
+  EXPECT_NE(ok.out.find("faulty: create: created with the default parameters and destroyed\n"), std::string::npos)
+      << ok.out;
+  EXPECT_NE(bad.out.find("faulty: create: created with the parameters given and destroyed\n"), std::string::npos)
+      << bad.out;
 }
 
 TEST(CheckPluginCommand, UsageErrors) {

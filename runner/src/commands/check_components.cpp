@@ -20,6 +20,13 @@ namespace noisebench::cli {
 
 namespace {
 
+/// The create check's detail: which parameters the instance was made with.
+std::string created_with(const ComponentInfo& c, const nlohmann::json& params) {
+  const nlohmann::json defaults = c.schema.resolve(nlohmann::json::object(), c.name, "", "");
+  return params == defaults ? "created with the default parameters and destroyed"
+                            : "created with the parameters given and destroyed";
+}
+
 // Fixed seeds: the checks must give the same verdict every time.
 constexpr std::uint64_t kCandidateSeed = 20240601;
 constexpr std::uint64_t kInitSeed = 11, kAlgorithmSeed = 12, kProblemSeed = 13, kNoiseSeed = 14;
@@ -213,7 +220,7 @@ CheckResult problem_create(ProblemCase& p) {
   auto problem = p.registry.create_problem(p.c.name, p.params);
   p.info = problem->info();
   problem.reset();
-  return CheckResult{true, p.c.name, "create", "created with the default parameters and destroyed"};
+  return CheckResult{true, p.c.name, "create", created_with(p.c, p.params)};
 }
 
 /// info: dimension, bounds, init box and optimum make sense.
@@ -445,7 +452,7 @@ void check_noise(const Registry& registry, const ComponentInfo& c, const nlohman
                  std::vector<CheckResult>& out) {
   out.push_back(guarded_check(c.name, "create", [&] {
     registry.create_noise(c.name, params).reset();
-    return CheckResult{true, c.name, "create", "created with the default parameters and destroyed"};
+    return CheckResult{true, c.name, "create", created_with(c, params)};
   }));
   if (!out.back().passed) return;
 
@@ -490,7 +497,7 @@ void check_optimizer(const Registry& registry, const ComponentInfo& c, const nlo
   const OptimizerCase o{registry, c, params, budget};
   out.push_back(guarded_check(c.name, "create", [&] {
     registry.create_optimizer(c.name, params).reset();
-    return CheckResult{true, c.name, "create", "created with the default parameters and destroyed"};
+    return CheckResult{true, c.name, "create", created_with(c, params)};
   }));
   if (!out.back().passed) return;
   out.push_back(guarded_check(c.name, "check", [&] {
