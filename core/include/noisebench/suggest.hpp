@@ -12,8 +12,10 @@ namespace noisebench {
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
 /// The closest candidate to `name` if it is close enough to be a plausible
-/// typo (distance <= max(2, |name| / 3), letter case ignored), else empty;
-/// empty for an empty name.
+/// typo (distance <= max(2, |name| / 3), letter case ignored); else, for a
+/// name of 3 or more characters, the one candidate that starts with it, or
+/// the one that contains it ('_' and '-' aside: "nelder_mead" finds
+/// nlopt_neldermead); else empty. Empty for an empty name.
 std::string closest(std::string_view name, const std::vector<std::string>& candidates);
 
 /// "; did you mean 'x'?" or "" when nothing is close.
