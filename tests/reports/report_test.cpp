@@ -115,6 +115,17 @@ TEST(Report, FiguresAreValidSvgAndPngWithDataAndScript) {
   EXPECT_EQ(kinds["population"], 2);
   EXPECT_EQ(kinds["final"], 1);
   EXPECT_EQ(kinds["trajectory"], 1);
+  // The trajectory's caption says how far the robot went and how much it
+  // turned (the fixture's file has headings but no wheel speeds).
+  const std::string html = read_file(s.report / "index.html");
+  EXPECT_NE(html.find("Robot 1: path 0.51, turned 1.0 rad."), std::string::npos) << html;
+  // Final bars on a linear axis start at 0; on a log axis there is no such range.
+  for (const auto& e : fs::directory_iterator(s.report / "figures")) {
+    if (e.path().extension() != ".gp" || !e.path().stem().string().starts_with("final_")) continue;
+    const std::string gp = read_file(e.path());
+    const bool log = gp.find("set logscale y") != std::string::npos;
+    EXPECT_NE(log, gp.find("set yrange [0:*]") != std::string::npos) << gp;
+  }
   // Anytime views of the two problems (sphere under two noise labels; no
   // group of several problems within one noise label).
   EXPECT_EQ(kinds["ecdf"], 2);

@@ -228,15 +228,12 @@ void check_out(const std::string& given) {
   if (fs::is_directory(out, ec)) {
     throw ConfigError(fmt::format("bench: --out must name a file, got the directory '{}'", given));
   }
-  if (fs::exists(store_path(parent, StorePart::cells), ec) || fs::exists(store_path(parent, StorePart::runs), ec)) {
-    for (const StorePart part : {StorePart::matrix, StorePart::manifest, StorePart::cells, StorePart::runs,
-                                 StorePart::rejected, StorePart::lock}) {
-      if (out.filename() == store_path({}, part)) {
-        throw ConfigError(fmt::format(
-            "bench: --out must not replace the results store's own {}, got '{}' (name another file, e.g. '{}')",
-            store_part_name(part), given, (parent / "timing.json").string()));
-      }
-    }
+  const bool in_store =
+      fs::exists(store_path(parent, StorePart::cells), ec) || fs::exists(store_path(parent, StorePart::runs), ec);
+  if (in_store && ResultsStore::is_part(out.filename())) {
+    throw ConfigError(
+        fmt::format("bench: --out must not replace the results store's own {}, got '{}' (name another file, e.g. '{}')",
+                    out.filename().string(), given, (parent / "timing.json").string()));
   }
 }
 
