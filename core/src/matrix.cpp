@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -242,6 +243,9 @@ class Ctx {
       fail(pointer, "label", fmt::format("have at most {} bytes (UTF-8)", kMaxLabelLength), label,
            fmt::format(" ({} bytes)", label.size()));
     }
+    if (!label.empty() && (label.front() == ' ' || label.back() == ' ')) {
+      fail(pointer, "label", "not begin or end with a space", label);
+    }
     if (label.find('|') != std::string::npos) {
       fail(pointer, "label", "not contain '|' (it separates the labels in a cell's key, which seeds its runs)", label);
     }
@@ -270,6 +274,39 @@ std::string expansion_label(const std::string& base, const json& swept) {
   return s + ")";
 }
 
+__extension__ using int128 = __int128;
+
+/// A JSON integer (signed or unsigned: every one fits) as a 128-bit integer.
+int128 integer_of(const json& x) {
+  return x.is_number_unsigned() ? static_cast<int128>(x.get<std::uint64_t>())
+                                : static_cast<int128>(x.get<std::int64_t>());
+}
+
+/// A range of integers, counted exactly: in double, 2^62 and 2^62 + 2 are
+/// the same number (the doubles there are 1024 apart).
+std::vector<json> integer_range(const Ctx& ctx, const json& range, const json& step, const std::string& at,
+                                const std::string& field, std::size_t max_values) {
+  const json& from = range.at("from");
+  const json& to = range.at("to");
+  const int128 a = integer_of(from), b = integer_of(to), s = integer_of(step);
+  if (s <= 0) ctx.fail(at + "/step", field + ".step", "be > 0", step);
+  if (a > b) ctx.fail(at + "/to", field + ".to", fmt::format("be >= from ({})", show_value(from)), to);
+  const int128 count = (b - a) / s + 1;
+  if (count > static_cast<int128>(max_values)) {
+    ctx.fail(at, field, fmt::format("expand to at most {} values", max_values), range);
+  }
+  std::vector<json> out;
+  for (int128 k = 0; k < count; ++k) {
+    const int128 x = a + k * s;  // within [a, b]: a JSON integer
+    if (x > std::numeric_limits<std::int64_t>::max()) {
+      out.emplace_back(static_cast<std::uint64_t>(x));
+    } else {
+      out.emplace_back(static_cast<std::int64_t>(x));
+    }
+  }
+  return out;
+}
+
 /// A sweep's values: an array as given, or a range {"from": a, "to": b, "step": s}
 /// (step default 1, > 0; from <= to) expanded to a, a + s, ... <= b (integers
 /// stay integers).
@@ -293,6 +330,7 @@ std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string&
     if (!x.is_number()) ctx.fail(at + "/" + key, field + "." + key, "be a number", x);
   }
   const bool integral = v.at("from").is_number_integer() && v.at("to").is_number_integer() && step.is_number_integer();
+  if (integral) return integer_range(ctx, v, step, at, field, kMaxValues);
   const double from = v.at("from").get<double>(), to = v.at("to").get<double>(), by = step.get<double>();
   if (!(by > 0.0)) ctx.fail(at + "/step", field + ".step", "be > 0", step);
   if (!(from <= to))
@@ -312,9 +350,7 @@ std::vector<json> sweep_values(const Ctx& ctx, const json& v, const std::string&
   const bool decimal = scale <= 1e12;
   std::vector<json> out;
   for (std::int64_t k = 0; k < static_cast<std::int64_t>(count); ++k) {
-    if (integral) {
-      out.emplace_back(v.at("from").get<std::int64_t>() + k * step.get<std::int64_t>());
-    } else if (decimal) {
+    if (decimal) {
       out.emplace_back((std::round(from * scale) + static_cast<double>(k) * std::round(by * scale)) / scale);
     } else {
       out.emplace_back(from + static_cast<double>(k) * by);
@@ -456,6 +492,10 @@ void parse_sweep(const Ctx& ctx, const json& e, const std::string& pointer, Entr
   if (!e.contains("sweep")) return;
   const auto& sweep = e.at("sweep");
   ctx.object(sweep, pointer + "/sweep", "sweep");
+  if (sweep.empty()) {
+    ctx.fail(pointer + "/sweep", "sweep", "name at least one parameter (leave 'sweep' out to run the entry as it is)",
+             sweep);
+  }
   for (auto it = sweep.begin(); it != sweep.end(); ++it) {
     const std::string at = pointer + "/sweep/" + pointer_token(it.key());
     const std::vector<json> given = sweep_values(ctx, it.value(), at, "sweep." + it.key());
@@ -591,6 +631,9 @@ std::optional<std::int64_t> parse_header(const Ctx& ctx, const json& doc, Matrix
                          kMaxLabelLength),
              doc.at("name"));
   }
+  if (m.name.front() == ' ' || m.name.back() == ' ')
+    ctx.fail("/name", "name", "not begin or end with a space", doc.at("name"));
+  if (doc.contains("$schema")) ctx.string(doc.at("$schema"), "/$schema", "$schema", true);
   if (doc.contains("description"))
     m.description = ctx.string(doc.at("description"), "/description", "description", false);
   if (doc.contains("seed")) m.seed = static_cast<std::uint64_t>(ctx.integer(doc.at("seed"), "/seed", "seed", 0));

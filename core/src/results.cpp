@@ -169,12 +169,15 @@ std::optional<std::string> check_fields(const json& j) {
       }
     }
   }
-  if (j.contains("trace")) {
+  if (j.contains("trace") && !j.at("trace").get<std::string>().empty()) {
+    // A file of the store's traces/ folder, as the runner names them: not
+    // a path out of the store, nor one of its own parts ("" is no trace).
     const fs::path t(j.at("trace").get<std::string>());
-    bool up = false;
-    for (const auto& part : t) up = up || part == "..";
-    if (t.is_absolute() || up) {
-      return fmt::format("trace must be a path inside the store, got {}", show_value(j.at("trace")));
+    const fs::path folder = store_path(fs::path(), StorePart::traces);
+    const fs::path name = t.filename();
+    if (t.parent_path() != folder || name.empty() || name == "." || name == "..") {
+      return fmt::format("trace must name a file in the store's {}/ folder, got {}", folder.string(),
+                         show_value(j.at("trace")));
     }
   }
   return std::nullopt;
@@ -1128,6 +1131,9 @@ bool StoreWriter::copy_trace(const fs::path& from, const std::string& relative) 
                     command_, target.string()));
   }
   if (!fs::exists(source)) return false;
+  if (!fs::is_regular_file(source)) {
+    throw ConfigError(fmt::format("{}: {} (a run's trace) must be a regular file", command_, source.string()));
+  }
   fs::create_directories(target.parent_path());
   fs::copy_file(source, target, fs::copy_options::overwrite_existing);
   return true;

@@ -51,7 +51,12 @@ json read_optional_part(const fs::path& dir, StorePart part) {
 
 void add_swept(CellInfo& c, const std::string& role, const json& swept) {
   if (!swept.is_object()) return;
-  for (const auto& [k, v] : swept.items()) c.swept[role + "." + k] = v;
+  for (const auto& [k, v] : swept.items()) {
+    std::string key = role;
+    key += '.';
+    key += k;
+    c.swept[key] = v;
+  }
 }
 
 double parse_number(std::string_view s) {

@@ -105,6 +105,59 @@ TEST(Matrix, SweepRangeErrors) {
   EXPECT_NE(range(R"({"from": 0, "to": 1e9})").find("expand to at most 100000 values"), std::string::npos);
 }
 
+TEST(Matrix, IntegerRangesAreCountedExactlyNearTheEndsOfInt64) {
+  // In double, 2^62, 2^62 + 1 and 2^62 + 2 are one number: the range is
+  // counted in integers, and every value is one the user could have listed.
+  json d = base();
+  auto sigmas = [&](const char* range) {
+    d["noise"][0]["sweep"]["sigma"] = json::parse(range);
+    const Matrix m = Matrix::from_json(d, "m.json", test::bundled());
+    std::vector<std::string> labels;
+    for (const auto& c : m.cells) labels.push_back(c.noise.label);
+    return labels;
+  };
+  EXPECT_EQ(sigmas(R"({"from": 4611686018427387904, "to": 4611686018427387906})"),
+            (std::vector<std::string>{"gaussian(sigma=4611686018427387904)", "gaussian(sigma=4611686018427387905)",
+                                      "gaussian(sigma=4611686018427387906)"}));
+  EXPECT_EQ(sigmas(R"({"from": 9223372036854775806, "to": 9223372036854775808})"),
+            (std::vector<std::string>{"gaussian(sigma=9223372036854775806)", "gaussian(sigma=9223372036854775807)",
+                                      "gaussian(sigma=9223372036854775808)"}));
+  EXPECT_EQ(sigmas(R"({"from": 18446744073709551610, "to": 18446744073709551615, "step": 5})"),
+            (std::vector<std::string>{"gaussian(sigma=18446744073709551610)", "gaussian(sigma=18446744073709551615)"}));
+  // The steps and the order are integer comparisons too.
+  d["noise"][0]["sweep"]["sigma"] = json::parse(R"({"from": 4611686018427387905, "to": 4611686018427387904})");
+  EXPECT_EQ(error_of(d),
+            "m.json: sweep.sigma.to must be >= from (4611686018427387905), got 4611686018427387904 (at "
+            "/noise/0/sweep/sigma/to)");
+  d["noise"][0]["sweep"]["sigma"] = json::parse(R"({"from": -9223372036854775808, "to": 18446744073709551615})");
+  EXPECT_EQ(error_of(d),
+            "m.json: sweep.sigma must expand to at most 100000 values, got "
+            "{\"from\":-9223372036854775808,\"to\":18446744073709551615} (at /noise/0/sweep/sigma)");
+}
+
+TEST(Matrix, EmptySweepsSchemasAndLabelsWithOuterSpacesAreRefused) {
+  json d = base();
+  d["problems"][0]["sweep"] = json::object();
+  EXPECT_EQ(error_of(d),
+            "m.json: sweep must name at least one parameter (leave 'sweep' out to run the entry as it is), got {} "
+            "(at /problems/0/sweep)");
+  d = base();
+  d["$schema"] = 3;
+  EXPECT_EQ(error_of(d), "m.json: $schema must be a non-empty string, got 3 (at /$schema)");
+  d["$schema"] = "../docs/matrix.schema.json";
+  EXPECT_EQ(error_of(d), "");
+  d = base();
+  d["optimizers"][0]["label"] = "   ";
+  EXPECT_EQ(error_of(d), "m.json: label must not begin or end with a space, got \"   \" (at /optimizers/0/label)");
+  d["optimizers"][0]["label"] = "RS ";
+  EXPECT_EQ(error_of(d), "m.json: label must not begin or end with a space, got \"RS \" (at /optimizers/0/label)");
+  d["optimizers"][0]["label"] = "random search";
+  EXPECT_EQ(error_of(d), "");
+  d = base();
+  d["name"] = " t";
+  EXPECT_EQ(error_of(d), "m.json: name must not begin or end with a space, got \" t\" (at /name)");
+}
+
 TEST(Matrix, AComponentsOwnRefusalPointsAtTheParameterItNames) {
   json d = base();
   d["problems"][0] = json::parse(R"({"plugin": "khepera", "params": {"scenario": 3}, "sweep": {"robots": [1, 2]}})");

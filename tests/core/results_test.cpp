@@ -226,7 +226,16 @@ TEST(StoreReader, RecordsOutsideTheMatrixOrConflictingAreRefused) {
       {with([](json& j) { j["cell"] = 3; }), "cell must be < 1 (the matrix's cells), got 3"},
       {with([](json& j) { j["problem"] = "other"; }), "problem must be \"sphere\" (cell 0's label), got \"other\""},
       {with([](json& j) { j["seed"] = 12345; }), "seed must be "},
-      {with([](json& j) { j["trace"] = "../../etc/passwd"; }), "trace must be a path inside the store"},
+      {with([](json& j) { j["trace"] = "../../etc/passwd"; }),
+       "trace must name a file in the store's traces/ folder, got \"../../etc/passwd\""},
+      {with([](json& j) { j["trace"] = "traces/../runs.jsonl"; }),
+       "trace must name a file in the store's traces/ folder, got \"traces/../runs.jsonl\""},
+      {with([](json& j) { j["trace"] = "runs.jsonl"; }),
+       "trace must name a file in the store's traces/ folder, got \"runs.jsonl\""},
+      {with([](json& j) { j["trace"] = "traces/"; }),
+       "trace must name a file in the store's traces/ folder, got \"traces/\""},
+      {with([](json& j) { j["trace"] = "traces/sub/c0000_r0000.csv"; }),
+       "trace must name a file in the store's traces/ folder, got \"traces/sub/c0000_r0000.csv\""},
       {with([](json& j) { j["selected"] = "best"; }), "selected must be an array of numbers, got \"best\""},
       {with([](json& j) {
          j["selected"] = json::array({1, "x"});

@@ -1,6 +1,7 @@
 // Targets, ERT, bootstrap ranges, ECDF points and groups on hand-made runs
 // whose numbers are worked out by hand in each test.
 #include "../../reports/src/anytime_report.hpp"
+#include "../../reports/src/figure_script.hpp"
 
 #include <noisebench/error.hpp>
 #include <noisebench/reports/anytime.hpp>
@@ -320,4 +321,17 @@ TEST(Anytime, ProblemsWithoutOptimumAreLeftOutWithANote) {
   EXPECT_EQ(b.cells[b.problems[0].cells[0]].ert[1].successes, 2);  // a reaches 100.0009
   EXPECT_EQ(b.cells[b.problems[0].cells[1]].ert[1].successes, 0);  // b only 100.9
   fs::remove_all(dir);
+}
+
+TEST(FigureScale, TheValueAxisTurnsLogarithmicBeyondTwoDecades) {
+  using noisebench::reports::detail::spans_decades;
+  EXPECT_FALSE(spans_decades({1.0, 100.0}));  // two decades exactly: linear
+  EXPECT_TRUE(spans_decades({1.0, 100.5}));
+  EXPECT_TRUE(spans_decades({0.5, 142.5}));        // sphere, sigma 0.5: 285 times
+  EXPECT_FALSE(spans_decades({0.5, 142.5, 0.0}));  // a zero cannot be drawn on a log axis
+  EXPECT_FALSE(spans_decades({-1.0, 1000.0}));
+  EXPECT_FALSE(spans_decades({1.0, INFINITY}));
+  EXPECT_TRUE(spans_decades({1.0, NAN, 1000.0}));  // missing values are left out
+  EXPECT_FALSE(spans_decades({NAN}));
+  EXPECT_FALSE(spans_decades({}));
 }

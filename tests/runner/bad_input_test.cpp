@@ -124,6 +124,18 @@ TEST(BadInput, TheReportSectionIsCheckedBeforeAnyRun) {
                        "/report/targets/per_decade)\n");
 }
 
+TEST(BadInput, AReportBudgetNoRunReachesIsRefused) {
+  // Its fixed-budget row would only repeat the final values.
+  json d = good();
+  d["report"] = json::parse(R"({"budgets": [10, 40, 400]})");
+  expect_refused(d.dump(),
+                 "FILE: report.budgets must be at most the largest run budget (40), got 400 (at /report/budgets/2)");
+  d["report"] = json::parse(R"({"budgets": [10, 40]})");
+  test::TempDir dir;
+  test::write_file(dir / "m.json", d.dump());
+  EXPECT_EQ(test::noisebench("validate '" + (dir / "m.json").string() + "'").exit_code, 0);
+}
+
 TEST(BadInput, WrongType) {
   json d = good();
   d["runs"] = "2";

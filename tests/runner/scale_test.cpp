@@ -377,6 +377,21 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   EXPECT_EQ(damaged.exit_code, 2) << damaged.out;
   EXPECT_NE(damaged.out.find("manifest.json"), std::string::npos) << damaged.out;
   EXPECT_FALSE(fs::exists(dir / "d")) << "nothing of a failed merge is left";
+  // A trace that is a folder fails the merge once it has begun writing:
+  // what it wrote into the directory it created is removed.
+  ASSERT_EQ(test::noisebench("run " + m + " --out " + q(dir / "a3") + " -q --shard 2/2").exit_code, 0);
+  std::string text = test::read_file(dir / "a3" / "runs.jsonl");
+  ASSERT_FALSE(text.empty());
+  const std::size_t last = text.rfind('\n', text.size() - 2) + 1;  // npos + 1 == 0: one line
+  json record = json::parse(text.substr(last));
+  record["trace"] = "traces/folder";
+  test::write_file(dir / "a3" / "runs.jsonl", text.substr(0, last) + record.dump() + "\n");
+  fs::create_directories(dir / "a3" / "traces" / "folder");
+  const auto folder = test::noisebench("merge " + q(dir / "a") + " " + q(dir / "a3") + " --out " + q(dir / "e"));
+  EXPECT_EQ(folder.exit_code, 2) << folder.out;
+  EXPECT_EQ(folder.out, "noisebench: error: merge: " + (dir / "a3" / "traces" / "folder").string() +
+                            " (a run's trace) must be a regular file\n");
+  EXPECT_FALSE(fs::exists(dir / "e")) << "nothing of a failed merge is left";
 }
 
 TEST(Scale, PluginFaultsFailOnlyTheirRuns) {

@@ -313,13 +313,15 @@ Function::Function(int id, int instance, int dimension) : id_(id), instance_(ins
               std::pow(condition[static_cast<std::size_t>(i)],
                        static_cast<double>(axes[static_cast<std::size_t>(j)]) / static_cast<double>(n - 1) - 0.5);
       }
-      legacy::uniform(u.data(), static_cast<std::size_t>(n * peaks), seed);
+      legacy::uniform(u.data(), static_cast<std::size_t>(n) * static_cast<std::size_t>(peaks), seed);
       peaks_.resize(n, peaks);
       for (int i = 0; i < n; ++i) {
         shift_[i] = 0.8 * (b * u[static_cast<std::size_t>(i)] - c);
         for (int j = 0; j < peaks; ++j) {
           double s = 0.0;
-          for (int k = 0; k < n; ++k) s += r_(i, k) * (b * u[static_cast<std::size_t>(j * n + k)] - c);
+          for (int k = 0; k < n; ++k)
+            s += r_(i, k) *
+                 (b * u[(static_cast<std::size_t>(j) * static_cast<std::size_t>(n)) + static_cast<std::size_t>(k)] - c);
           peaks_(i, j) = j == 0 ? s * 0.8 : s;
         }
       }

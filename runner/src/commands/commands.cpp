@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -30,7 +31,19 @@ std::unique_ptr<Registry> Globals::registry() const {
 
 Matrix load_matrix(const std::string& file, const Registry& registry, const MatrixLimits& limits) {
   Matrix m = Matrix::load(file, registry, limits);
-  if (m.source.contains("report")) reports::parse_anytime_options(m.source.at("report"), file, {});
+  if (!m.source.contains("report")) return m;
+  const reports::AnytimeOptions o = reports::parse_anytime_options(m.source.at("report"), file, {});
+  // A fixed budget no run reaches would only repeat the final values.
+  std::int64_t largest = 0;
+  for (const auto& cell : m.cells) largest = std::max(largest, cell.budget);
+  for (std::size_t i = 0; i < o.budgets.size(); ++i) {
+    if (o.budgets[i] > largest) {
+      throw ConfigError(
+          fmt::format("{}: report.budgets must be at most the largest run budget ({}), got {} (at "
+                      "/report/budgets/{})",
+                      file, largest, o.budgets[i], i));
+    }
+  }
   return m;
 }
 
