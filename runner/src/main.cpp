@@ -1,8 +1,8 @@
 // noisebench: run, validate, list, describe (and more) from the command line.
 // This file only parses the command line into each command's options and
 // calls the command (commands/<command>.hpp, the noisebench_runner library);
-// it turns the errors a command throws into a one-line message and an exit
-// code.
+// it turns the errors of the parse and those a command throws into a
+// one-line message and an exit code.
 #include "commands/bench.hpp"
 #include "commands/check_plugin.hpp"
 #include "commands/commands.hpp"
@@ -20,8 +20,10 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -30,6 +32,8 @@
 #include <filesystem>
 #include <string_view>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -66,6 +70,18 @@ CLI::Validator whole_at_least(unsigned long long least) {
             return fmt::format("must be a whole number >= {}, got '{}'", least, s);
           },
           fmt::format("INT>={}", least)};
+}
+
+/// A whole number in [lo, hi].
+CLI::Validator whole_in(unsigned long long lo, unsigned long long hi) {
+  return {[lo, hi](const std::string& s) -> std::string {
+            unsigned long long v = 0;
+            const char* end = s.data() + s.size();
+            const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+            if (ec == std::errc() && ptr == end && v >= lo && v <= hi) return {};
+            return fmt::format("must be a whole number in [{}, {}], got '{}'", lo, hi, s);
+          },
+          fmt::format("INT in [{}, {}]", lo, hi)};
 }
 
 /// A number in [lo, hi] (NaN is not: CLI11's Range lets it through).
@@ -160,7 +176,7 @@ void add_check_plugin(CLI::App& app, Parsed& p) {
   cmd->add_option("--component", o.component, "check only this component");
   cmd->add_option("--params", o.params, "parameters for the checked components, as a JSON object");
   cmd->add_option("--budget", o.budget, "evaluation budget of each optimizer run (default 300)")
-      ->check(CLI::Range(static_cast<std::int64_t>(10), static_cast<std::int64_t>(1000000)));
+      ->check(whole_in(10, 1000000));
   cmd->callback([&p] { p.exit_code = check_plugin_command(p.check_plugin, p.g.plugin_dirs); });
 }
 
@@ -256,22 +272,230 @@ bool is_user_path_error(const std::filesystem::filesystem_error& e) {
          err == ENOTDIR || err == EISDIR || err == EEXIST || err == ELOOP || err == ENOENT;
 }
 
-/// "unknown command 'valdate'; did you mean 'validate'?" when the first
-/// word after the global options names no command; else "".
-std::string unknown_command(CLI::App& app, int argc, char** argv) {
-  std::vector<std::string> names;
-  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+/// The index in argv of the command's name: the first word that is not an
+/// option nor the value of --plugin-dir; argc when there is none.
+int command_index(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--plugin-dir") {
       ++i;  // its value
       continue;
     }
-    if (a.starts_with("-")) continue;
-    if (std::find(names.begin(), names.end(), a) != names.end()) return "";
-    return fmt::format("unknown command '{}'{}", noisebench::show_name(a), noisebench::did_you_mean(a, names));
+    if (!a.starts_with("-")) return i;
   }
-  return "";
+  return argc;
+}
+
+/// "unknown command 'valdate'; did you mean 'validate'?" when the first
+/// word after the global options names no command; else "".
+std::string unknown_command(CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+  const int i = command_index(argc, argv);
+  if (i == argc) return "";
+  const std::string_view a = argv[i];
+  if (std::find(names.begin(), names.end(), a) != names.end()) return "";
+  return fmt::format("unknown command '{}'{}", noisebench::show_name(a), noisebench::did_you_mean(a, names));
+}
+
+// ---- CLI11's parse errors in one line each ----
+//
+// CLI11 says "The following arguments were not expected: c b" (in reverse
+// order) for both a mistyped option and a word too many, and "Could not
+// convert: --x = 1,a": these say which command, which option or word, and
+// what it must be.
+
+/// The command the parse reached, or nullptr.
+const CLI::App* given_command(const CLI::App& app) {
+  const auto subs = app.get_subcommands();
+  return subs.empty() ? nullptr : subs.front();
+}
+
+/// " (see noisebench run --help)", or the main help without a command.
+std::string see_help(const CLI::App* cmd) {
+  return cmd == nullptr ? std::string(" (see noisebench --help)")
+                        : fmt::format(" (see noisebench {} --help)", cmd->get_name());
+}
+
+/// Whether CLI11 reads `word` as an option's name: not "-" nor "--" alone,
+/// nor a negative number.
+bool reads_as_option(std::string_view word) {
+  if (word.starts_with("--")) return word.size() > 2;
+  return word.size() > 1 && word[0] == '-' && (word[1] < '0' || word[1] > '9');
+}
+
+/// The words the parse could not place, unknown options and words too many,
+/// in the order given (bench's, which go to Google Benchmark, aside).
+std::vector<std::string> leftover_words(const CLI::App& app) {
+  std::vector<std::string> words = app.remaining();
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (sub->get_allow_extras()) continue;
+    for (std::string& w : sub->remaining()) words.push_back(std::move(w));
+  }
+  return words;
+}
+
+/// "run: unknown option '--job'; did you mean '--jobs'?" for the first
+/// leftover word that reads as an option (of the main command when it came
+/// before the command's name); "" when there is none.
+std::string unknown_option(const CLI::App& app, const std::vector<std::string>& leftover, int argc, char** argv) {
+  const auto it =
+      std::find_if(leftover.begin(), leftover.end(), [](const std::string& w) { return reads_as_option(w); });
+  if (it == leftover.end()) return "";
+  const std::string& word = *it;
+  const CLI::App* cmd = given_command(app);
+  for (int i = 1; i < command_index(argc, argv); ++i) {
+    if (word == argv[i]) cmd = nullptr;
+  }
+  std::vector<std::string> longs;
+  std::vector<std::string> shorts;
+  for (const CLI::App* a : {&app, cmd}) {
+    if (a == nullptr) continue;
+    for (const CLI::Option* o : a->get_options()) {
+      longs.insert(longs.end(), o->get_lnames().begin(), o->get_lnames().end());
+      shorts.insert(shorts.end(), o->get_snames().begin(), o->get_snames().end());
+    }
+  }
+  std::string shown = word;
+  std::string suggestion;
+  if (word.starts_with("--")) {
+    shown = word.substr(0, word.find('='));  // --name=value
+    if (const std::string c = closest(shown.substr(2), longs); !c.empty()) suggestion = "--" + c;
+  } else if (word.size() == 2) {
+    // One letter is close to every other: only another case of it is meant.
+    for (const std::string& s : shorts) {
+      if (std::tolower(static_cast<unsigned char>(s[0])) == std::tolower(static_cast<unsigned char>(word[1]))) {
+        suggestion = "-" + s;
+      }
+    }
+  } else if (const std::string c = closest(word.substr(1), longs); !c.empty()) {
+    suggestion = "--" + c;  // -name for --name
+  }
+  return fmt::format("{}unknown option '{}'{}{}", cmd == nullptr ? "" : cmd->get_name() + ": ", show_name(shown),
+                     suggestion.empty() ? "" : fmt::format("; did you mean '{}'?", suggestion), see_help(cmd));
+}
+
+/// "'a', 'b' and 'c'".
+std::string quoted_list(const std::vector<std::string>& words) {
+  std::string out;
+  for (std::size_t k = 0; k < words.size(); ++k) {
+    if (k > 0) out += k + 1 == words.size() ? " and " : ", ";
+    out += "'" + show_name(words[k]) + "'";
+  }
+  return out;
+}
+
+/// "report: unexpected arguments 'b' and 'c' (report takes 1 argument:
+/// results; see noisebench report --help)".
+std::string unexpected_arguments(const CLI::App& app, const std::vector<std::string>& words) {
+  const CLI::App* cmd = given_command(app);
+  const char* s = words.size() > 1 ? "s" : "";
+  if (cmd == nullptr) return fmt::format("unexpected argument{} {}{}", s, quoted_list(words), see_help(cmd));
+  std::vector<std::string> names;
+  long long least = 0;
+  long long most = 0;
+  for (const CLI::Option* o : cmd->get_options([](const CLI::Option* o) { return !o->nonpositional(); })) {
+    names.push_back(o->get_name());
+    most += o->get_items_expected_max();
+    if (o->get_required()) least += o->get_items_expected_min();
+  }
+  const std::string& name = cmd->get_name();
+  std::string takes;
+  if (most == 0) {
+    takes = fmt::format("{} takes no arguments", name);
+  } else {
+    const std::string count = least == most ? fmt::format("{}", most)
+                              : least == 0  ? fmt::format("at most {}", most)
+                                            : fmt::format("{} to {}", least, most);
+    takes = fmt::format("{} takes {} argument{}: {}", name, count, most > 1 ? "s" : "", fmt::join(names, ", "));
+  }
+  return fmt::format("{}: unexpected argument{} {} ({}; see noisebench {} --help)", name, s, quoted_list(words), takes,
+                     name);
+}
+
+/// The option of the command given, or of the main command, that `name`
+/// ("--x", "matrix") names; nullptr if none.
+const CLI::Option* named_option(const CLI::App& app, const std::string& name) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (const CLI::Option* o = sub->get_option_no_throw(name)) return o;
+  }
+  return app.get_option_no_throw(name);
+}
+
+/// What an option's values must be, by its type: "a number", "an integer",
+/// "numbers separated by commas".
+std::string value_kind(const CLI::Option& o) {
+  const std::string type = o.get_type_name().substr(0, o.get_type_name().find(':'));
+  std::string one = fmt::format("a value of type {}", type);
+  std::string many = fmt::format("values of type {}", type);
+  if (type == "INT") {
+    one = "an integer";
+    many = "integers";
+  } else if (type == "UINT") {
+    one = "a whole number";
+    many = "whole numbers";
+  } else if (type == "FLOAT" || type == "NUMBER") {
+    one = "a number";
+    many = "numbers";
+  }
+  if (o.get_items_expected_max() <= 1) return one;
+  return o.get_delimiter() == ',' ? many + " separated by commas" : many;
+}
+
+/// "--x: must be numbers separated by commas, got '1,a'" for CLI11's
+/// "Could not convert: --x = 1,a".
+std::string conversion_message(const CLI::App& app, const CLI::ConversionError& e) {
+  const std::string what = e.what();
+  const std::string head = "Could not convert: ";
+  const auto eq = what.find(" = ");
+  const CLI::Option* o = nullptr;
+  if (what.starts_with(head) && eq != std::string::npos) {
+    o = named_option(app, what.substr(head.size(), eq - head.size()));
+  }
+  if (o == nullptr) return what + see_help(given_command(app));
+  // The values as given: joined again with the option's delimiter.
+  const std::string separator = o->get_delimiter() == '\0' ? std::string(" ") : std::string(1, o->get_delimiter());
+  std::string value;
+  for (const std::string& r : o->results()) value += (value.empty() ? "" : separator) + r;
+  if (o->results().empty()) value = what.substr(eq + 3);
+  const std::string rule = o->get_items_expected_max() == 0 ? "takes no value" : "must be " + value_kind(*o);
+  return fmt::format("{}: {}, got '{}'{}", o->get_name(), rule, show_name(value), see_help(given_command(app)));
+}
+
+/// "--out: needs a value" and "--cell: must be given once, got '0' and '1'"
+/// for CLI11's "--out: 1 required TEXT missing" and "--cell: At Most 1
+/// required but received 2".
+std::string mismatch_message(const CLI::App& app, const CLI::ArgumentMismatch& e) {
+  const std::string what = e.what();
+  const auto colon = what.find(": ");
+  const CLI::Option* o = colon == std::string::npos ? nullptr : named_option(app, what.substr(0, colon));
+  const std::string help = see_help(given_command(app));
+  if (o == nullptr) return what + help;
+  if (o->results().empty()) return fmt::format("{}: needs a value{}", o->get_name(), help);
+  if (o->get_items_expected_max() == 1 && o->results().size() > 1) {
+    return fmt::format("{}: must be given once, got {}{}", o->get_name(), quoted_list(o->results()), help);
+  }
+  return what + help;
+}
+
+/// The one line (after "noisebench: error: ") for an error of the parse.
+std::string parse_error_message(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  // A mistyped option explains what follows from it (a required option
+  // missing, a word too many): it comes first.
+  const std::vector<std::string> leftover = leftover_words(app);
+  if (std::string unknown = unknown_option(app, leftover, argc, argv); !unknown.empty()) return unknown;
+  const CLI::App* cmd = given_command(app);
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr && !leftover.empty()) {
+    return unexpected_arguments(app, leftover);
+  }
+  if (const auto* c = dynamic_cast<const CLI::ConversionError*>(&e)) return conversion_message(app, *c);
+  if (const auto* m = dynamic_cast<const CLI::ArgumentMismatch*>(&e)) return mismatch_message(app, *m);
+  if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+    // The main command requires nothing but a command.
+    if (cmd == nullptr) return "a command is required" + see_help(cmd);
+    return fmt::format("{}: {}{}", cmd->get_name(), e.what(), see_help(cmd));
+  }
+  return e.what() + see_help(cmd);
 }
 
 }  // namespace
@@ -304,7 +528,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "noisebench: error: %s (see noisebench --help)\n", unknown.c_str());
       return kExitUsage;
     }
-    std::fprintf(stderr, "noisebench: error: %s (see noisebench --help)\n", e.what());
+    std::fprintf(stderr, "noisebench: error: %s\n", parse_error_message(app, e, argc, argv).c_str());
     return kExitUsage;
   } catch (const noisebench::ConfigError& e) {
     std::fprintf(stderr, "noisebench: error: %s\n", e.what());

@@ -1,5 +1,6 @@
 // Every kind of bad input: one line naming file, pointer, field, rule and
 // value; exit code 2; nothing written.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
@@ -81,9 +82,75 @@ TEST(BadInput, CommandLineNumbersSayTheRuleInOneLine) {
   for (const auto& [command, message] : cases) {
     const auto r = test::noisebench(command);
     EXPECT_EQ(r.exit_code, 2) << command;
-    EXPECT_EQ(r.out, "noisebench: error: " + message + " (see noisebench --help)\n") << command;
+    // The help of the command the option belongs to.
+    const std::string name = command.substr(0, command.find(' '));
+    EXPECT_EQ(r.out, fmt::format("noisebench: error: {} (see noisebench {} --help)\n", message, name)) << command;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(BadInput, MistypedOptionsAndWordsTooManySayWhichInOneLine) {
+  test::TempDir dir;
+  test::write_file(dir / "m.json", good().dump());
+  const std::string m = "'" + (dir / "m.json").string() + "'";
+  const std::string out = " --out '" + (dir / "out").string() + "'";
+  const std::string store = "'" + dir.path().string() + "'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // An unknown option, with the command's close name where there is one.
+      {"run " + m + out + " --frobnicate", "run: unknown option '--frobnicate' (see noisebench run --help)"},
+      {"run --job 2 " + m + out, "run: unknown option '--job'; did you mean '--jobs'? (see noisebench run --help)"},
+      {"run " + m + out + " --job=2",
+       "run: unknown option '--job'; did you mean '--jobs'? (see noisebench run --help)"},
+      {"run " + m + out + " -resume",
+       "run: unknown option '-resume'; did you mean '--resume'? (see noisebench run --help)"},
+      {"run " + m + out + " -J 2", "run: unknown option '-J'; did you mean '-j'? (see noisebench run --help)"},
+      {"run " + m + out + " -qx", "run: unknown option '-x' (see noisebench run --help)"},
+      {"validate " + m + " --resume", "validate: unknown option '--resume' (see noisebench validate --help)"},
+      {"replay " + store + " --cel 0 --run 0",  // and not "--cell is required"
+       "replay: unknown option '--cel'; did you mean '--cell'? (see noisebench replay --help)"},
+      // Before the command: the main command's options.
+      {"--quite run " + m + out, "unknown option '--quite'; did you mean '--quiet'? (see noisebench --help)"},
+      // Words too many, in the order given.
+      {"report a b c",
+       "report: unexpected arguments 'b' and 'c' (report takes 1 argument: results; see noisebench "
+       "report --help)"},
+      {"report a b a",
+       "report: unexpected arguments 'b' and 'a' (report takes 1 argument: results; see noisebench "
+       "report --help)"},
+      {"run " + m + out + " -1",
+       "run: unexpected argument '-1' (run takes 1 argument: matrix; see noisebench run --help)"},
+      {"list problems noise",
+       "list: unexpected argument 'noise' (list takes at most 1 argument: kind; see noisebench list --help)"},
+      // A value that is not of the option's type: the option, the rule, the value.
+      {"replay " + store + " --cell 0 --run 0 --x 1,a",
+       "--x: must be numbers separated by commas, got '1,a' (see noisebench replay --help)"},
+      {"replay " + store + " --cell 0 --run 0 --x=1,2 --x a",
+       "--x: must be numbers separated by commas, got '1,2,a' (see noisebench replay --help)"},
+      {"report " + store + " -j 1.5", "--jobs: must be an integer, got '1.5' (see noisebench report --help)"},
+      {"report " + store + " --targets-per-decade abc",
+       "--targets-per-decade: must be an integer, got 'abc' (see noisebench report --help)"},
+      {"bench " + m + " --batch 1 x", "--batch: must be integers, got '1 x' (see noisebench bench --help)"},
+      {"run " + m + out + " --resume=abc", "--resume: takes no value, got 'abc' (see noisebench run --help)"},
+      {"check-plugin lib.so --budget 5",
+       "--budget: must be a whole number in [10, 1000000], got '5' (see noisebench check-plugin --help)"},
+      // A value missing or given twice.
+      {"run " + m + " --out", "--out: needs a value (see noisebench run --help)"},
+      {"--plugin-dir", "--plugin-dir: needs a value (see noisebench --help)"},
+      {"run " + m + out + " -o x",
+       "--out: must be given once, got '" + (dir / "out").string() + "' and 'x' (see noisebench run --help)"},
+      // Something required missing.
+      {"", "a command is required (see noisebench --help)"},
+      {"-q", "a command is required (see noisebench --help)"},
+      {"run", "run: matrix is required (see noisebench run --help)"},
+      {"merge " + store, "merge: --out is required (see noisebench merge --help)"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = test::noisebench(command);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_EQ(r.out, "noisebench: error: " + message + "\n") << command;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "nothing may be written";
+  EXPECT_FALSE(std::filesystem::exists("x"));
 }
 
 TEST(BadInput, MisspelledChoicesOfCommandsAndAggregatesAreSuggested) {

@@ -131,9 +131,9 @@ TEST(Replay, UserMistakesAreUsageErrorsWithOneLine) {
        "noisebench: error: replay: -o must be in an existing directory, got '" + (dir / "no" / "x.json").string() +
            "' (no directory '" + (dir / "no").string() + "')\n"},
       {"replay '" + k + "' --cell -1 --run 0",
-       "noisebench: error: --cell: must be a whole number >= 0, got '-1' (see noisebench --help)\n"},
+       "noisebench: error: --cell: must be a whole number >= 0, got '-1' (see noisebench replay --help)\n"},
       {"replay '" + k + "' --cell 0 --run 0 --seed -1",
-       "noisebench: error: --seed: must be a whole number >= 0, got '-1' (see noisebench --help)\n"},
+       "noisebench: error: --seed: must be a whole number >= 0, got '-1' (see noisebench replay --help)\n"},
   };
   for (const auto& [command, message] : cases) {
     const auto r = test::noisebench(command);
