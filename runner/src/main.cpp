@@ -245,7 +245,9 @@ void add_replay(CLI::App& app, Parsed& p) {
   cmd->add_option("--run", o.run, "run index")->required()->check(whole_at_least(0));
   cmd->add_option("--x", o.x, "replay this point instead of the run's own")->delimiter(',');
   cmd->add_option("--seed", o.seed, "seed of the replayed evaluation (default 0)")->check(whole_at_least(0));
-  cmd->add_option("-o,--out", o.out, "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json)")
+  cmd->add_option("-o,--out", o.out,
+                  "output file (default RESULTS/trajectories/cCCCC_rRRRR.trajectory.json; with --x "
+                  "cCCCC_rRRRR_xHHHHHHHH.trajectory.json, HHHHHHHH a hash of the point)")
       ->check(non_empty_path());
   cmd->add_flag("--skip-bad", o.skip_bad, "read a store with bad lines in runs.jsonl, leaving those lines out");
   cmd->callback([&p] { p.exit_code = replay_command(p.replay, p.g); });

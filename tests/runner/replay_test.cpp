@@ -1,8 +1,14 @@
 // noisebench replay: a run's recommendation re-played on the robot task.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+
+#include <algorithm>
+#include <regex>
+#include <string>
+#include <vector>
 
 using namespace noisebench;
 using nlohmann::json;
@@ -143,4 +149,56 @@ TEST(Replay, UserMistakesAreUsageErrorsWithOneLine) {
   // Nothing half-written was left behind.
   EXPECT_FALSE(std::filesystem::exists(dir / "s" / "trajectories" / "c0000_r0000.trajectory.json.tmp"));
   EXPECT_FALSE(std::filesystem::exists(dir / "k" / "trajectories" / "c0000_r0000.trajectory.json"));
+}
+
+TEST(Replay, AGivenPointGoesToAFileOfItsOwn) {
+  test::TempDir dir;
+  robot_and_sphere_stores(dir);
+  const std::string k = (dir / "k").string();
+  const auto trajectories = dir / "k" / "trajectories";
+  const auto own = trajectories / "c0000_r0000.trajectory.json";
+  auto r = test::noisebench("replay '" + k + "' --cell 0 --run 0");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::string recording = test::read_file(own);
+  const auto names = [&trajectories] {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(trajectories)) out.push_back(e.path().filename());
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+
+  // --x without -o: the run's own recording stays, the point gets its name.
+  std::vector<double> x(22, 0.0);
+  x[0] = 1;
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 --x " + fmt::format("{}", fmt::join(x, ",")));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(test::read_file(own), recording);
+  auto files = names();
+  ASSERT_EQ(files.size(), 2u) << r.out;
+  EXPECT_EQ(files[0], "c0000_r0000.trajectory.json");
+  const std::string given = files[1];
+  EXPECT_TRUE(std::regex_match(given, std::regex(R"(c0000_r0000_x[0-9a-f]{8}\.trajectory\.json)"))) << given;
+  EXPECT_EQ(r.out, "wrote " + (trajectories / given).string() + "\n");
+  EXPECT_EQ(json::parse(test::read_file(trajectories / given)).at("robots").at(0).at("weights"), json(x));
+
+  // The same values written otherwise: the same file; another point: another.
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 --x 1.0," +
+                       fmt::format("{}", fmt::join(x.begin() + 1, x.end(), ",")));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out, "wrote " + (trajectories / given).string() + "\n");
+  EXPECT_EQ(names().size(), 2u);
+  x[1] = 0.5;
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 --x " + fmt::format("{}", fmt::join(x, ",")));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  files = names();
+  ASSERT_EQ(files.size(), 3u) << r.out;
+  EXPECT_EQ(test::read_file(own), recording);
+
+  // -o still decides where.
+  r = test::noisebench("replay '" + k + "' --cell 0 --run 0 --x " + fmt::format("{}", fmt::join(x, ",")) + " -o '" +
+                       (dir / "mine.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "mine.json"));
+  EXPECT_EQ(names().size(), 3u);
+  EXPECT_EQ(test::read_file(own), recording);
 }

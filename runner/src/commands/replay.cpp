@@ -1,7 +1,8 @@
 // noisebench replay: re-plays one evaluation of a run's assessed point (its
 // `selected` field, else its recommendation; or a given point) on the run's problem and writes what the problem records
 // of it (for the robot task: the trajectory, sensor readings and wheel speeds per step). The file lands in
-// RESULTS/trajectories/, where `noisebench report` draws it in the arena.
+// RESULTS/trajectories/ (a point given with --x under a name of its own), where `noisebench report` draws it in
+// the arena.
 #include "commands/replay.hpp"
 #include "commands/commands.hpp"
 
@@ -11,11 +12,13 @@
 #include <noisebench/rng.hpp>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
+#include <string>
 
 namespace fs = std::filesystem;
 
@@ -23,15 +26,25 @@ namespace noisebench::cli {
 
 namespace {
 
-/// Where the recording goes: -o, or RESULTS/trajectories/cCCCC_rRRRR.trajectory.json.
-/// Inside the results directory only its trajectories/ folder may be
-/// written (the store's own files are never replaced), and never through
-/// a symbolic link.
+/// The file name of a recording without -o: cCCCC_rRRRR.trajectory.json for
+/// the run's own point; for a point given with --x,
+/// cCCCC_rRRRR_xHHHHHHHH.trajectory.json, HHHHHHHH a hash of the point's
+/// values, so that it never replaces the recording of the run's own point
+/// (and the same point gives the same name).
+std::string default_name(const ReplayOptions& o) {
+  if (o.x.empty()) return fmt::format("c{:04d}_r{:04d}.trajectory.json", o.cell, o.run);
+  const std::uint64_t h = mix64(hash_string(fmt::format("{}", fmt::join(o.x, ","))));
+  return fmt::format("c{:04d}_r{:04d}_x{:08x}.trajectory.json", o.cell, o.run, h >> 32);
+}
+
+/// Where the recording goes: -o, or RESULTS/trajectories/ under the
+/// default name. Inside the results directory only its trajectories/
+/// folder may be written (the store's own files are never replaced), and
+/// never through a symbolic link.
 fs::path output_path(const ReplayOptions& o, const fs::path& dir) {
   std::error_code ec;
   const fs::path trajectories = dir / "trajectories";
-  fs::path out =
-      o.out.empty() ? trajectories / fmt::format("c{:04d}_r{:04d}.trajectory.json", o.cell, o.run) : fs::path(o.out);
+  fs::path out = o.out.empty() ? trajectories / default_name(o) : fs::path(o.out);
   if (o.out.empty()) {
     refuse_symlinks(dir, trajectories);
     fs::create_directories(trajectories);

@@ -18,7 +18,7 @@ struct ReplayOptions {
   int run = 0;            ///< run index
   std::vector<double> x;  ///< the point; empty: the run's recommendation
   std::uint64_t seed = 0;
-  std::string out;  ///< empty: RESULTS/trajectories/cCCCC_rRRRR.trajectory.json
+  std::string out;  ///< empty: RESULTS/trajectories/cCCCC_rRRRR[_xHHHHHHHH].trajectory.json
   bool skip_bad = false;
 };
 
