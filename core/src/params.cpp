@@ -120,6 +120,8 @@ std::string Param::rule() const {
 
 Schema& Schema::add(Param p) {
   if (find(p.name) != nullptr) throw PluginLoadError("schema: parameter '" + p.name + "' declared twice");
+  // Every factory takes a default; a mandatory parameter has none.
+  if (p.required) p.default_value = nullptr;
   params_.push_back(std::move(p));
   return *this;
 }

@@ -84,6 +84,12 @@ TEST(Params, RequiredParameters) {
   Schema s;
   s.add(Param::string("algorithm", "", "which").mandatory());
   EXPECT_THROW(s.resolve(json::object(), "nlopt", "", ""), ParameterError);
+  // The factory's default is dropped: a mandatory parameter has none, in
+  // the schema and in the descriptor's JSON the host reads.
+  EXPECT_TRUE(s.find("algorithm")->default_value.is_null());
+  EXPECT_TRUE(s.to_json().at(0).at("default").is_null());
+  EXPECT_TRUE(Schema::from_json(s.to_json()).find("algorithm")->required);
+  EXPECT_EQ(s.resolve(json{{"algorithm", "LN_SBPLX"}}, "nlopt", "", "").at("algorithm"), "LN_SBPLX");
 }
 
 TEST(Params, ADefaultThatBreaksItsOwnRuleIsRefusedWhenResolved) {

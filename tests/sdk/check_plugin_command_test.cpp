@@ -67,6 +67,28 @@ TEST(CheckPluginCommand, ParamsSelectAFaultyMode) {
       << bad.out;
 }
 
+TEST(CheckPluginCommand, AMandatoryParameterIsGivenWithParams) {
+  // Without a default there is nothing to instantiate: the params line says
+  // what to give; with --params every check passes.
+  const auto bare = noisebench("check-plugin " + fixture("mandatory"));
+  EXPECT_EQ(bare.exit_code, 1) << bare.out;
+  EXPECT_NE(bare.out.find("PASS fixture_mandatory: schema: 1 parameter, defaults valid, offset mandatory\n"),
+            std::string::npos)
+      << bare.out;
+  EXPECT_NE(bare.out.find("FAIL fixture_mandatory: params: fixture_mandatory: offset is required (added to every "
+                          "value); give the mandatory parameters with --params\n"),
+            std::string::npos)
+      << bare.out;
+  const auto given = noisebench("check-plugin " + fixture("mandatory") + " --params '{\"offset\": 1}'");
+  EXPECT_EQ(given.exit_code, 0) << given.out;
+  EXPECT_EQ(given.out.find("FAIL"), std::string::npos) << given.out;
+  // describe says so instead of showing the factory's default.
+  const auto described = noisebench(std::string("--plugin-dir '") + NOISEBENCH_TEST_FIXTURE_DIR +
+                                    "/mandatory' describe fixture_mandatory");
+  EXPECT_EQ(described.exit_code, 0) << described.out;
+  EXPECT_NE(described.out.find("offset                 number      mandatory\n"), std::string::npos) << described.out;
+}
+
 TEST(CheckPluginCommand, UsageErrors) {
   const auto missing = noisebench("check-plugin /nonexistent/libnothing.so");
   EXPECT_EQ(missing.exit_code, 2) << missing.out;

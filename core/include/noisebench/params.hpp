@@ -48,7 +48,7 @@ struct Param {
   bool min_exclusive = false, max_exclusive = false;
   std::vector<std::string> choices;
   std::optional<std::size_t> length;  ///< number_list: required length
-  bool required = false;
+  bool required = false;              ///< mandatory(): a matrix must give it
 
   static Param boolean(std::string name, bool def, std::string doc);
   static Param integer(std::string name, long long def, std::string doc);
@@ -83,6 +83,8 @@ struct Param {
     length = n;
     return *this;
   }
+  /// No default: every matrix entry must give the parameter. The default
+  /// passed to the factory is dropped when the parameter is added to a Schema.
   Param& mandatory() {
     required = true;
     return *this;

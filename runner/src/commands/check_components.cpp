@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -22,9 +23,12 @@ namespace {
 
 /// The create check's detail: which parameters the instance was made with.
 std::string created_with(const ComponentInfo& c, const nlohmann::json& params) {
-  const nlohmann::json defaults = c.schema.resolve(nlohmann::json::object(), c.name, "", "");
-  return params == defaults ? "created with the default parameters and destroyed"
-                            : "created with the parameters given and destroyed";
+  const auto& ps = c.schema.params();
+  // With a mandatory parameter the defaults alone make no instance.
+  const bool defaults = std::none_of(ps.begin(), ps.end(), [](const Param& p) { return p.required; }) &&
+                        params == c.schema.resolve(nlohmann::json::object(), c.name, "", "");
+  return defaults ? "created with the default parameters and destroyed"
+                  : "created with the parameters given and destroyed";
 }
 
 // Fixed seeds: the checks must give the same verdict every time.

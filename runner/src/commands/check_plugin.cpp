@@ -69,6 +69,7 @@ CheckResult check_descriptor(const ComponentInfo& c) {
 CheckResult check_schema(const ComponentInfo& c) {
   CheckResult r{false, c.name, "schema", ""};
   std::set<std::string> seen;
+  std::vector<std::string> required;  // mandatory(): no default, given with --params
   for (const auto& p : c.schema.params()) {
     if (!is_lower_snake(p.name)) {
       r.detail = fmt::format("parameter names must be lower_snake, got \"{}\"", p.name);
@@ -86,11 +87,9 @@ CheckResult check_schema(const ComponentInfo& c) {
       r.detail = fmt::format("parameter {} is a choice without choices", p.name);
       return r;
     }
-    if (p.required && !p.default_value.is_null()) {
-      r.detail = fmt::format("parameter {} is required but has a default", p.name);
-      return r;
-    }
-    if (!p.default_value.is_null()) {
+    if (p.required) {
+      required.push_back(p.name);
+    } else if (!p.default_value.is_null()) {
       try {
         c.schema.check(p.name, p.default_value, c.name, "", "");
       } catch (const ParameterError& e) {
@@ -99,14 +98,17 @@ CheckResult check_schema(const ComponentInfo& c) {
       }
     }
   }
-  try {
-    c.schema.resolve(nullptr, c.name, "", "");
-  } catch (const ParameterError& e) {
-    r.detail = fmt::format("the defaults alone do not resolve: {}", e.what());
-    return r;
+  if (required.empty()) {
+    try {
+      c.schema.resolve(nullptr, c.name, "", "");
+    } catch (const ParameterError& e) {
+      r.detail = fmt::format("the defaults alone do not resolve: {}", e.what());
+      return r;
+    }
   }
   r.passed = true;
   r.detail = fmt::format("{} parameter{}, defaults valid", seen.size(), seen.size() == 1 ? "" : "s");
+  if (!required.empty()) r.detail += fmt::format(", {} mandatory", fmt::join(required, ", "));
   return r;
 }
 
@@ -131,9 +133,14 @@ std::vector<CheckResult> check_components(const Registry& registry, const CheckO
     nlohmann::json params;
     {
       CheckResult resolved = guarded_check(c->name, "params", [&] {
-        params = c->schema.resolve(options.params, c->name, "", "--params");
+        params = c->schema.resolve(options.params, c->name, "", options.params.is_null() ? "" : "--params");
         return CheckResult{true, c->name, "params", params.dump()};
       });
+      const auto& ps = c->schema.params();
+      if (!resolved.passed && options.params.is_null() &&
+          std::any_of(ps.begin(), ps.end(), [](const Param& p) { return p.required; })) {
+        resolved.detail += "; give the mandatory parameters with --params";
+      }
       if (!resolved.passed || !schema_ok) {
         if (!resolved.passed) out.push_back(std::move(resolved));
         continue;

@@ -25,10 +25,14 @@ std::optional<ComponentKind> parse_kind(const std::string& s) {
                                 did_you_mean(s, {"problems", "noise", "optimizers"})));
 }
 
+/// "default 0.5", "default none" (optional, absent unless given) or "mandatory".
+std::string default_text(const Param& p) {
+  if (p.required) return "mandatory";
+  return "default " + (p.default_value.is_null() ? std::string("none") : p.default_value.dump());
+}
+
 std::string param_line(const Param& p) {
-  std::string def = p.default_value.is_null() ? "none" : p.default_value.dump();
-  std::string rule = p.rule();
-  return fmt::format("{} ({}, default {}; must {}): {}", p.name, to_string(p.type), def, rule, p.doc);
+  return fmt::format("{} ({}, {}; must {}): {}", p.name, to_string(p.type), default_text(p), p.rule(), p.doc);
 }
 
 nlohmann::json component_json(const ComponentInfo& c) {
@@ -83,8 +87,7 @@ int describe_command(const DescribeOptions& o, const Globals& g) {
                            c->library.filename().string(), c->description);
   if (c->schema.params().empty()) std::cout << "  (none)\n";
   for (const auto& p : c->schema.params()) {
-    std::cout << fmt::format("  {:<22} {:<11} default {}\n", p.name, to_string(p.type),
-                             p.default_value.is_null() ? "none" : p.default_value.dump());
+    std::cout << fmt::format("  {:<22} {:<11} {}\n", p.name, to_string(p.type), default_text(p));
     std::cout << fmt::format("  {:<22} must {}\n", "", p.rule());
     std::cout << fmt::format("  {:<22} {}\n", "", p.doc);
   }
