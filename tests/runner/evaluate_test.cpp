@@ -112,4 +112,19 @@ TEST(Evaluate, BadInputNamesTheLineAndExitsWith2) {
   }
 }
 
+TEST(Evaluate, AProblemThatFailsIsAOneLineErrorNotAnInternalOne) {
+  // A plugin's failure is no bug of noisebench's: exit 2 with the host's
+  // message, as replay does when the problem refuses to record.
+  test::TempDir dir;
+  const std::string faulty =
+      std::string("faulty --plugin-dir '") + NOISEBENCH_TEST_FIXTURE_DIR + "/faulty' --params '{\"mode\": \"throw\"}'";
+  for (const std::string extra : {"", " --true"}) {
+    const auto r = evaluate(faulty + extra, "0 0\n", dir);
+    EXPECT_EQ(r.exit_code, 2) << extra << "\n" << r.out;
+    EXPECT_EQ(r.out, std::string("noisebench: error: evaluate: problem 'faulty': evaluate") +
+                         (extra.empty() ? "" : "_true") + " failed: faulty: evaluate threw on purpose\n")
+        << r.out;
+  }
+}
+
 }  // namespace

@@ -7,7 +7,8 @@
 //
 // A point is one line: whitespace-separated numbers, or a JSON array. Blank
 // lines and lines starting with '#' are skipped. Every point is checked before
-// the first evaluation; a bad one is a one-line error naming its line (exit 2).
+// the first evaluation; a bad one is a one-line error naming its line (exit 2),
+// as is a problem that throws on them.
 // Without --true the problem's evaluate() is called with an Rng seeded by
 // --seed (the noise of an intrinsically stochastic problem); with --true its
 // noise-free evaluate_true(). All points go in one batch, in file order.
@@ -152,11 +153,17 @@ int evaluate_command(const EvaluateOptions& o, const Globals& g) {
   const auto count = static_cast<Eigen::Index>(points.count);
   const Eigen::Map<const Eigen::MatrixXd> batch(points.coordinates.data(), info.dimension, count);
   Eigen::VectorXd values(count);
-  if (o.true_value) {
-    problem->evaluate_true(batch, values);
-  } else {
-    Rng rng(o.seed);
-    problem->evaluate(batch, values, rng);
+  try {
+    if (o.true_value) {
+      problem->evaluate_true(batch, values);
+    } else {
+      Rng rng(o.seed);
+      problem->evaluate(batch, values, rng);
+    }
+  } catch (const EvaluationError& e) {
+    // The problem failed on these points (the host's message names it): the
+    // command's input is at fault, as for replay, not noisebench.
+    throw ConfigError(fmt::format("evaluate: {}", e.what()));
   }
   std::string out;
   for (Eigen::Index i = 0; i < values.size(); ++i) out += fmt::format("{}\n", values[i]);
