@@ -14,7 +14,8 @@
 
 namespace noisebench {
 
-/// A noise model. Implementations may throw; the shim turns it into a failed run.
+/// A noise model. Implementations may throw: from `bind` the matrix is
+/// refused (it is called during validation), from `apply` the run fails.
 class NoiseModel {
  public:
   virtual ~NoiseModel() = default;

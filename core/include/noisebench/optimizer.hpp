@@ -62,8 +62,9 @@ struct RunContext {
   Observer& observer;
 };
 
-/// An optimizer. Implementations may throw; the plugin shim turns the
-/// exception into a failed run with its message.
+/// An optimizer. Implementations may throw: from `check` the matrix is
+/// refused (it is called during validation), from `run` the run fails with
+/// the message.
 class Optimizer {
  public:
   virtual ~Optimizer() = default;

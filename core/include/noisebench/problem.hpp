@@ -45,8 +45,10 @@ struct ProblemInfo {
   }
 };
 
-/// A problem. Implementations may throw from any method; the plugin shim turns
-/// the exception into a failed run with its message.
+/// A problem. Implementations may throw from any method; the plugin shim
+/// hands the exception to the host, which refuses the matrix when it comes
+/// from the constructor or `info` during validation, and otherwise fails the
+/// run with its message.
 class Problem {
  public:
   virtual ~Problem() = default;
@@ -75,7 +77,9 @@ class Problem {
   /// `evaluate` batch (neighbourhood.hpp), e.g. which robots of a shared
   /// arena could communicate. Writes it to `out` (sized to that batch) and
   /// returns true; returns false when the problem publishes no graph for it
-  /// (the default). Called by the host right after each `evaluate`.
+  /// (the default). Called by the host after an `evaluate`, the first time
+  /// the optimizer asks for that batch's graph (Objective::neighbourhood),
+  /// before anything else uses the problem; never when no optimizer asks.
   virtual bool neighbourhood(NeighbourhoodGraph& /*out*/) const { return false; }
 };
 
