@@ -83,6 +83,10 @@ TEST(Conformance, FindsEachFaultOfTheMisbehavingComponents) {
       {"inverted_bounds", "info", "bounds must have finite lower < upper, got [1, -1] in coordinate 0"},
       {"global_state", "determinism", "a fresh instance with the same seed gave different values"},
       {"BadName", "descriptor", "name must be lower_snake"},
+      {"no_true_value", "evaluate",
+       "problem 'no_true_value': evaluate_true failed: this problem has no noise-free value (its info has "
+       "has_true_value, the default: implement evaluate_true, or set has_true_value = false for a problem without "
+       "one)"},
       {"bad_default", "schema", "the default breaks its own rule: bad_default: sigma must be a number >= 0, got -1.0"},
       {"escapes_bounds", "bounds", "candidates outside the problem's bounds"},
       {"ignores_stop", "budget", "called evaluate 50 times after the objective stopped"},

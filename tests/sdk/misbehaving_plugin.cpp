@@ -58,6 +58,16 @@ class GlobalState final : public SphereBase {
   }
 };
 
+/// Fault: deterministic (has_true_value, the default) without evaluate_true.
+class NoTrueValue final : public noisebench::Problem {
+ public:
+  explicit NoTrueValue(const nlohmann::json&) {}
+  ProblemInfo info() const override { return SphereBase(nullptr).info(); }
+  void evaluate(const CandidatesRef& x, ValuesRef out, noisebench::Rng&) override {
+    for (Eigen::Index j = 0; j < x.cols(); ++j) out[j] = x.col(j).squaredNorm();
+  }
+};
+
 /// Fault: its name is not lower_snake.
 class BadName final : public SphereBase {
  public:
@@ -138,6 +148,7 @@ NOISEBENCH_PLUGIN(plugin) {
   const noisebench::Schema none;
   plugin.problem<InvertedBounds>("inverted_bounds", "1.0.0", "bounds with lower > upper", none);
   plugin.problem<GlobalState>("global_state", "1.0.0", "draws from process-wide state", none);
+  plugin.problem<NoTrueValue>("no_true_value", "1.0.0", "deterministic without evaluate_true", none);
   plugin.problem<BadName>("BadName", "1.0.0", "a name that is not lower_snake", none);
   noisebench::Schema bad;
   bad.add(noisebench::Param::number("sigma", -1.0, "a default outside its own range").at_least(0.0));

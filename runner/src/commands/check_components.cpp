@@ -249,7 +249,19 @@ CheckResult problem_evaluate(ProblemCase& p) {
     return CheckResult{false, name, "evaluate", fmt::format("value {} of a batch of {} is {}", i, kBatch, p.first[i])};
   }
   if (p.info.has_true_value) {
-    problem->evaluate_true(p.x, p.first_true);
+    try {
+      problem->evaluate_true(p.x, p.first_true);
+    } catch (const EvaluationError& e) {
+      // Problem::evaluate_true's default, not overridden.
+      const std::string what = e.what();
+      if (what.ends_with(": this problem has no noise-free value")) {
+        return CheckResult{false, name, "evaluate",
+                           what +
+                               " (its info has has_true_value, the default: implement evaluate_true, or set "
+                               "has_true_value = false for a problem without one)"};
+      }
+      throw;
+    }
     if (auto i = first_non_finite(p.first_true); i >= 0) {
       return CheckResult{false, name, "evaluate",
                          fmt::format("noise-free value {} of a batch of {} is {}", i, kBatch, p.first_true[i])};
