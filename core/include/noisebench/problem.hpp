@@ -77,9 +77,10 @@ class Problem {
   /// `evaluate` batch (neighbourhood.hpp), e.g. which robots of a shared
   /// arena could communicate. Writes it to `out` (sized to that batch) and
   /// returns true; returns false when the problem publishes no graph for it
-  /// (the default). Called by the host after an `evaluate`, the first time
-  /// the optimizer asks for that batch's graph (Objective::neighbourhood),
-  /// before anything else uses the problem; never when no optimizer asks.
+  /// (the default). Called by the host at most once per `evaluate`: when the
+  /// optimizer first asks for that batch's graph (Objective::neighbourhood)
+  /// or, if that comes first, before anything else uses the problem (the
+  /// trace's `evaluate_true` of a recommendation).
   virtual bool neighbourhood(NeighbourhoodGraph& /*out*/) const { return false; }
 };
 
