@@ -140,6 +140,7 @@ Schema Schema::with_defaults(const json& overrides) const {
     for (auto& p : copy.params_) {
       if (p.name == it.key()) {
         p.default_value = it.value();
+        p.required = false;  // a preset that gives a mandatory parameter a default makes it optional
         found = true;
       }
     }

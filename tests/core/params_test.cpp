@@ -90,6 +90,10 @@ TEST(Params, RequiredParameters) {
   EXPECT_TRUE(s.to_json().at(0).at("default").is_null());
   EXPECT_TRUE(Schema::from_json(s.to_json()).find("algorithm")->required);
   EXPECT_EQ(s.resolve(json{{"algorithm", "LN_SBPLX"}}, "nlopt", "", "").at("algorithm"), "LN_SBPLX");
+  // A preset that gives it a default makes it optional, in the descriptor too.
+  const Schema preset = Schema::from_json(s.with_defaults({{"algorithm", "LN_COBYLA"}}).to_json());
+  EXPECT_FALSE(preset.find("algorithm")->required);
+  EXPECT_EQ(preset.resolve(nullptr, "nlopt_cobyla", "", "").at("algorithm"), "LN_COBYLA");
 }
 
 TEST(Params, ADefaultThatBreaksItsOwnRuleIsRefusedWhenResolved) {

@@ -100,7 +100,8 @@ class Schema {
   Schema& add(Param p);
   const std::vector<Param>& params() const noexcept { return params_; }
   const Param* find(const std::string& name) const noexcept;
-  /// A copy whose defaults are replaced by `overrides` (presets such as pso_min).
+  /// A copy whose defaults are replaced by `overrides` (presets such as
+  /// pso_min); a mandatory parameter given one becomes optional.
   Schema with_defaults(const nlohmann::json& overrides) const;
 
   nlohmann::json to_json() const;
