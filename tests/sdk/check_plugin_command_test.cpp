@@ -87,6 +87,12 @@ TEST(CheckPluginCommand, AMandatoryParameterIsGivenWithParams) {
                                     "/mandatory' describe fixture_mandatory");
   EXPECT_EQ(described.exit_code, 0) << described.out;
   EXPECT_NE(described.out.find("offset                 number      mandatory\n"), std::string::npos) << described.out;
+  // And list.
+  const auto listed = noisebench(std::string("--plugin-dir '") + NOISEBENCH_TEST_FIXTURE_DIR + "/mandatory' list");
+  EXPECT_EQ(listed.exit_code, 0) << listed.out;
+  EXPECT_NE(listed.out.find("offset (number, mandatory; must be a number >= 0): added to every value\n"),
+            std::string::npos)
+      << listed.out;
 }
 
 TEST(CheckPluginCommand, UsageErrors) {

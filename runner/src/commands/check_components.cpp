@@ -23,10 +23,8 @@ namespace {
 
 /// The create check's detail: which parameters the instance was made with.
 std::string created_with(const ComponentInfo& c, const nlohmann::json& params) {
-  const auto& ps = c.schema.params();
-  // With a mandatory parameter the defaults alone make no instance.
-  const bool defaults = std::none_of(ps.begin(), ps.end(), [](const Param& p) { return p.required; }) &&
-                        params == c.schema.resolve(nlohmann::json::object(), c.name, "", "");
+  const bool defaults =
+      !has_mandatory(c.schema) && params == c.schema.resolve(nlohmann::json::object(), c.name, "", "");
   return defaults ? "created with the default parameters and destroyed"
                   : "created with the parameters given and destroyed";
 }
@@ -432,6 +430,11 @@ CheckResult optimizer_failure(const OptimizerCase& o, const RunRecord& first) {
 }
 
 }  // namespace
+
+bool has_mandatory(const Schema& schema) {
+  const auto& ps = schema.params();
+  return std::any_of(ps.begin(), ps.end(), [](const Param& p) { return p.required; });
+}
 
 CheckResult guarded_check(const std::string& component, const std::string& check,
                           const std::function<CheckResult()>& body) {

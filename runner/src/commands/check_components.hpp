@@ -17,6 +17,9 @@ namespace noisebench::cli {
 CheckResult guarded_check(const std::string& component, const std::string& check,
                           const std::function<CheckResult()>& body);
 
+/// Whether `schema` has a mandatory() parameter: its defaults alone make no instance.
+bool has_mandatory(const Schema& schema);
+
 /// create, info, evaluate, batch, determinism.
 void check_problem(const Registry& registry, const ComponentInfo& c, const nlohmann::json& params,
                    std::vector<CheckResult>& out);

@@ -136,9 +136,7 @@ std::vector<CheckResult> check_components(const Registry& registry, const CheckO
         params = c->schema.resolve(options.params, c->name, "", options.params.is_null() ? "" : "--params");
         return CheckResult{true, c->name, "params", params.dump()};
       });
-      const auto& ps = c->schema.params();
-      if (!resolved.passed && options.params.is_null() &&
-          std::any_of(ps.begin(), ps.end(), [](const Param& p) { return p.required; })) {
+      if (!resolved.passed && options.params.is_null() && has_mandatory(c->schema)) {
         resolved.detail += "; give the mandatory parameters with --params";
       }
       if (!resolved.passed || !schema_ok) {
