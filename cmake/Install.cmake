@@ -3,6 +3,7 @@
 #   bin/noisebench                         the runner (finds the plugins below)
 #   lib/libnoisebench.so.*                 the SDK library
 #   lib/noisebench/plugins/*.so            the bundled plugins
+#   (lib is CMAKE_INSTALL_LIBDIR: lib64 or lib/<multiarch> on some systems)
 #   include/noisebench/*.hpp, plugin/*.hpp the SDK headers (core/CMakeLists.txt lists
 #                                          them; the host's headers are not installed)
 #   lib/cmake/noisebench/                  find_package(noisebench): noisebench::sdk

@@ -82,6 +82,14 @@ target_sources(noisebench_core PUBLIC
 target_link_libraries(noisebench_core
   PUBLIC noisebench::sdk
   PRIVATE fmt::fmt Boost::filesystem ${CMAKE_DL_LIBS} Threads::Threads)
+# Where the bundled plugins are from the runner's own folder: the same in
+# the build tree (which mirrors the install layout) and under the install
+# prefix, for any CMAKE_INSTALL_BINDIR and CMAKE_INSTALL_LIBDIR (lib, lib64,
+# lib/x86_64-linux-gnu).
+file(RELATIVE_PATH NOISEBENCH_PLUGINS_FROM_BINDIR "${CMAKE_INSTALL_FULL_BINDIR}"
+  "${CMAKE_INSTALL_FULL_LIBDIR}/noisebench/plugins")
+set_property(SOURCE src/loader.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "NOISEBENCH_PLUGINS_FROM_BINDIR=\"${NOISEBENCH_PLUGINS_FROM_BINDIR}\"")
 
 # Installed SDK: the library (with its SONAME links), the SDK headers and the
 # target exported as noisebench::sdk (the package files are written by

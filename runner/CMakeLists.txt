@@ -69,5 +69,8 @@ endif()
 
 add_executable(noisebench src/main.cpp)
 target_link_libraries(noisebench PRIVATE noisebench::runner CLI11::CLI11 fmt::fmt)
-set_target_properties(noisebench PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The SDK library from the installed runner, for any CMAKE_INSTALL_BINDIR and
+# CMAKE_INSTALL_LIBDIR.
+file(RELATIVE_PATH noisebench_libdir_from_bindir "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set_target_properties(noisebench PROPERTIES INSTALL_RPATH "$ORIGIN/${noisebench_libdir_from_bindir}")
 install(TARGETS noisebench RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

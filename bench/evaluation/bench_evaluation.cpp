@@ -31,8 +31,10 @@
 // B is 20 (a swarm of 20 evaluated in one call) and 1 (optimizers that
 // evaluate one point per call, such as pagmo2's through its fitness()).
 // Points cycle through 64 fixed batches drawn uniformly from [-5.12, 5.12]^30.
-// Goal: ratio <= 1.10 for gaussian, batch 20 (figures and what was tried:
-// docs/performance.md, "The evaluation path"). Unaligned, the inline loop's
+// Goal: the path within 1.10 times an inline loop doing the same work, for
+// gaussian, batch 20: ratio_to_checked <= 1.10 (ratio is the same path
+// against a loop that skips the validation; figures, why the checks stay
+// and what was tried: docs/performance.md, "The evaluation path"). Unaligned, the inline loop's
 // own speed moved with where the linker placed it (the noise-free sphere-30
 // loop took 3.3 ns per evaluation in one build and 4.0-4.2 ns in others of
 // the same source), and the ratio with it; this program is built with its

@@ -212,7 +212,7 @@ std::vector<fs::path> Registry::search_path(const std::vector<fs::path>& extra) 
   }
   try {
     const fs::path exe = boost::dll::program_location().string();
-    dirs.push_back(exe.parent_path().parent_path() / "lib" / "noisebench" / "plugins");
+    dirs.push_back((exe.parent_path() / NOISEBENCH_PLUGINS_FROM_BINDIR).lexically_normal());
   } catch (const std::exception&) {
     // No executable location (unusual platforms): rely on the explicit paths.
   }
@@ -409,8 +409,20 @@ const Registry::Entry& Registry::entry(std::string_view name, ComponentKind kind
                                   it->second.info.kind == ComponentKind::optimizer ? "an" : "a",
                                   to_string(it->second.info.kind), to_string(kind)));
   }
-  throw ConfigError(
-      fmt::format("unknown {} '{}'{}", to_string(kind), show_name(name), did_you_mean(name, names(kind))));
+  const std::vector<std::string> known = names(kind);
+  std::string hint = did_you_mean(name, known);
+  if (hint.empty()) {
+    // Nothing close: most often a plugin of the user's own that was not
+    // loaded, so say where components come from.
+    const char* plural = kind == ComponentKind::problem ? "problems"
+                         : kind == ComponentKind::noise ? "noise models"
+                                                        : "optimizers";
+    hint = fmt::format(
+        ": not among the {} loaded {} (noisebench list); a plugin of your own needs --plugin-dir or "
+        "NOISEBENCH_PLUGIN_PATH",
+        known.size(), plural);
+  }
+  throw ConfigError(fmt::format("unknown {} '{}'{}", to_string(kind), show_name(name), hint));
 }
 
 const ComponentInfo& Registry::get(std::string_view name, ComponentKind kind) const { return entry(name, kind).info; }

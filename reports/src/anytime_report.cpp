@@ -84,10 +84,13 @@ std::optional<ProblemView> problem_view(const CellInfo& c, const AnytimeOptions&
     }
   } else {
     if (left_out.insert(c.problem).second) {
-      notes.push_back(
-          fmt::format("anytime views (ERT, ECDF, fixed budget) leave out {}: {}; give absolute targets (--targets, or "
-                      "\"report\": {{\"targets\": {{\"values\": [...]}}}} in the matrix) to include it",
-                      c.problem, c.has_true_value ? "its optimum is not known" : "it has no noise-free value"));
+      notes.push_back(fmt::format(
+          "anytime views (ERT, ECDF, fixed budget) leave out {}: {}; give absolute targets (--targets, or "
+          "\"report\": {{\"targets\": {{\"values\": [...]}}}} in the matrix) to include it",
+          c.problem,
+          !c.sense_known     ? "its plugin (" + c.problem_plugin + ") was not loaded, so its optimum is not known"
+          : c.has_true_value ? std::string("its optimum is not known")
+                             : std::string("it has no noise-free value")));
     }
     return std::nullopt;
   }

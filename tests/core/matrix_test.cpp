@@ -482,8 +482,11 @@ TEST(Matrix, NamesFromTheInputAreShownOnOneLineCutAndInPointerForm) {
   // A long name is cut, with its length.
   d = base();
   d["problems"][0]["plugin"] = std::string(100000, 'q');
-  EXPECT_EQ(error_of(d),
-            "m.json: unknown problem '" + std::string(56, 'q') + "... (100000 bytes)' (at /problems/0/plugin)");
+  const auto problems = test::bundled().components(ComponentKind::problem).size();
+  EXPECT_EQ(error_of(d), "m.json: unknown problem '" + std::string(56, 'q') + "... (100000 bytes)': not among the " +
+                             std::to_string(problems) +
+                             " loaded problems (noisebench list); a plugin of your own needs --plugin-dir or "
+                             "NOISEBENCH_PLUGIN_PATH (at /problems/0/plugin)");
   d = base();
   d[std::string(1000, 'k')] = 1;
   EXPECT_EQ(error_of(d), "m.json: unknown field '" + std::string(56, 'k') + "... (1000 bytes)' (at /" +

@@ -311,7 +311,11 @@ TEST(Anytime, ProblemsWithoutOptimumAreLeftOutWithANote) {
   const auto a = noisebench::reports::detail::build_anytime(data, AnytimeOptions{}, 1);
   EXPECT_TRUE(a.problems.empty());
   ASSERT_FALSE(a.notes.empty());
-  EXPECT_NE(a.notes.front().find("its optimum is not known"), std::string::npos) << a.notes.front();
+  // Without the registry no plugin is loaded: the note says so, not only
+  // that the optimum is unknown.
+  EXPECT_NE(a.notes.front().find(": its plugin (bbob) was not loaded, so its optimum is not known; give absolute"),
+            std::string::npos)
+      << a.notes.front();
   // Absolute targets include them.
   AnytimeOptions o;
   o.absolute = {101, 100.5};

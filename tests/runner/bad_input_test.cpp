@@ -166,7 +166,11 @@ TEST(BadInput, MisspelledChoicesOfCommandsAndAggregatesAreSuggested) {
        "--rows: must be one of auto, noise, problem, got nosie; did you mean 'noise'?"},
       {"export " + store + " -f cvs", "--format: must be csv or iohprofiler, got cvs; did you mean 'csv'?"},
       {"describe PSO", "describe: unknown component 'PSO'; did you mean 'pso'?"},
-      {"describe ''", "describe: unknown component ''"},
+      // Nothing close: where components come from.
+      {"describe ''", "describe: unknown component '': not among the " +
+                          std::to_string(test::bundled().components().size()) +
+                          " loaded components (noisebench list); a plugin of your own needs --plugin-dir or "
+                          "NOISEBENCH_PLUGIN_PATH"},
   };
   for (const auto& [command, message] : cases) {
     const auto r = test::noisebench(command);
@@ -219,6 +223,13 @@ TEST(BadInput, UnknownPluginSuggestsTheClosest) {
   json d = good();
   d["noise"][0]["plugin"] = "gausian";
   expect_refused(d.dump(), "FILE: unknown noise 'gausian'; did you mean 'gaussian'? (at /noise/0/plugin)");
+  // Nothing close: most often a plugin of the user's own, not loaded.
+  d = good();
+  d["problems"][0]["plugin"] = "my_ellipsoid";
+  expect_refused(d.dump(), "FILE: unknown problem 'my_ellipsoid': not among the " +
+                               std::to_string(test::bundled().components(ComponentKind::problem).size()) +
+                               " loaded problems (noisebench list); a plugin of your own needs --plugin-dir or "
+                               "NOISEBENCH_PLUGIN_PATH (at /problems/0/plugin)");
 }
 
 TEST(BadInput, ParameterOutOfRange) {

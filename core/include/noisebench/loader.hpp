@@ -14,8 +14,10 @@
 /// registry: ComponentInfo is plain data.
 ///
 /// Search path, in order: `--plugin-dir` directories, the directories of
-/// NOISEBENCH_PLUGIN_PATH (colon-separated), then `<exe>/../lib/noisebench/plugins`
-/// (build tree and install prefix alike). Two components of the same name
+/// NOISEBENCH_PLUGIN_PATH (colon-separated), then the bundled plugins'
+/// `<libdir>/noisebench/plugins` found from the executable's folder
+/// (`<exe>/../lib/noisebench/plugins` by default; build tree and install
+/// prefix alike, whatever CMAKE_INSTALL_LIBDIR). Two components of the same name
 /// are an error naming both files.
 ///
 /// Example:

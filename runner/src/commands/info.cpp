@@ -77,7 +77,14 @@ int describe_command(const DescribeOptions& o, const Globals& g) {
   if (c == nullptr) {
     std::vector<std::string> all;
     for (const auto* x : reg->components()) all.push_back(x->name);
-    throw ConfigError(fmt::format("describe: unknown component '{}'{}", show_name(o.name), did_you_mean(o.name, all)));
+    std::string hint = did_you_mean(o.name, all);
+    if (hint.empty()) {
+      hint = fmt::format(
+          ": not among the {} loaded components (noisebench list); a plugin of your own needs "
+          "--plugin-dir or NOISEBENCH_PLUGIN_PATH",
+          all.size());
+    }
+    throw ConfigError(fmt::format("describe: unknown component '{}'{}", show_name(o.name), hint));
   }
   if (o.json) {
     std::cout << component_json(*c).dump(2) << "\n";
