@@ -492,11 +492,12 @@ StoreLayout StoreLayout::from_documents(const json& c, const json& m, const std:
       throw ConfigError(fmt::format("{}: cells must be an array of the store's cells, got {}", where,
                                     c.is_object() && c.contains("cells") ? show_value(c.at("cells")) : "nothing"));
     }
+    ResultsStore::check_cells(c, where);
     l.cells = c.at("cells").size();
     if (c.contains("runs")) {
       const json& r = c.at("runs");
       if (!r.is_number_unsigned() || r.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) {
-        throw ConfigError(fmt::format("{}: runs must be an integer >= 0, got {}", where, show_value(r)));
+        throw ConfigError(fmt::format("{}: runs must be an integer in [0, {}], got {}", where, INT_MAX, show_value(r)));
       }
       l.runs = r.get<int>();
     }
@@ -671,6 +672,7 @@ std::vector<RunRecord> ResultsStore::read_runs(const fs::path& dir, const ReadOp
 std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
   std::size_t start = 0, number = 0, columns = 0;
   int iteration = -1, evaluations = -1;
+  double last_evaluations = 0;
   std::vector<std::string_view> fields;
   while (start < csv.size()) {
     ++number;
@@ -697,6 +699,13 @@ std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
         return fmt::format("line 1: the header must name iteration and evaluations, got {}",
                            show_value(json(std::string(line.substr(0, 80)))));
       }
+      for (std::size_t i = 0; i < fields.size(); ++i) {
+        if (std::find(fields.begin(), fields.begin() + static_cast<std::ptrdiff_t>(i), fields[i]) !=
+            fields.begin() + static_cast<std::ptrdiff_t>(i)) {
+          return fmt::format("line 1: the header names column {} twice",
+                             show_value(json(std::string(fields[i].substr(0, 40)))));
+        }
+      }
       continue;
     }
     if (fields.size() != columns) {
@@ -710,12 +719,20 @@ std::optional<std::string> ResultsStore::check_trace(std::string_view csv) {
       // not read is damage.
       double v = 0;
       const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
+      // Whole numbers are read into 64-bit integers: below 2^63.
       const bool number_ok = !f.empty() && ec == std::errc() && end == f.data() + f.size() &&
-                             (!whole || (std::isfinite(v) && v >= 0 && v == std::floor(v)));
+                             (!whole || (std::isfinite(v) && v >= 0 && v == std::floor(v) && v < 0x1p63));
       if (!number_ok) {
         return fmt::format("line {}: field {} must be {}, got {}", number, i + 1,
-                           whole ? "a whole number >= 0" : "a number or empty",
+                           whole ? "a whole number in [0, 2^63)" : "a number or empty",
                            show_value(json(std::string(f.substr(0, 40)))));
+      }
+      if (static_cast<int>(i) == evaluations) {
+        // A run's evaluations only grow.
+        if (v < last_evaluations) {
+          return fmt::format("line {}: evaluations must not decrease, got {} after {}", number, v, last_evaluations);
+        }
+        last_evaluations = v;
       }
     }
   }
@@ -752,10 +769,60 @@ json ResultsStore::read_cells(const fs::path& dir) {
     throw ConfigError(fmt::format("{}: no cells.json: not a results directory", dir.string()));
   }
   json doc = read_json_file(file);
-  if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
-    throw ConfigError(fmt::format("{}: cells must be an array of the store's cells", file.string()));
-  }
+  check_cells(doc, file.string());
   return doc;
+}
+
+void ResultsStore::check_cells(const json& doc, const std::string& where) {
+  const auto bad = [&](const std::string& pointer, const std::string& rule, const json& got) {
+    // The last token names the field; an index names its array's element.
+    std::string name = pointer.substr(pointer.rfind('/') + 1);
+    if (!name.empty() && name.find_first_not_of("0123456789") == std::string::npos) {
+      const std::string array = pointer.substr(0, pointer.rfind('/'));
+      name = array.substr(array.rfind('/') + 1) + " " + name;
+    }
+    throw ConfigError(fmt::format("{}: {} must be {}, got {} (at {})", where, name, rule, show_value(got), pointer));
+  };
+  if (!doc.is_object() || !doc.contains("cells") || !doc.at("cells").is_array()) {
+    bad("/cells", "an array of the store's cells", !doc.is_object() ? doc : doc.value("cells", json()));
+  }
+  const auto field = [&](const json& o, const std::string& at, const char* key) -> const json& {
+    if (!o.contains(key)) throw ConfigError(fmt::format("{}: {} is missing (at {}/{})", where, key, at, key));
+    return o.at(key);
+  };
+  const json& runs = field(doc, "", "runs");
+  if (!runs.is_number_integer() || runs.get<std::int64_t>() < 0 || runs.get<std::int64_t>() > INT_MAX) {
+    bad("/runs", fmt::format("an integer in [0, {}]", INT_MAX), runs);
+  }
+  const auto text = [&](const json& o, const std::string& at, const char* key) {
+    if (!field(o, at, key).is_string()) bad(at + "/" + key, "a string", o.at(key));
+  };
+  const auto component = [&](const json& c, const std::string& at) {
+    if (!c.is_object()) bad(at, "an object (a component: plugin, label, params)", c);
+    text(c, at, "plugin");
+    text(c, at, "label");
+    if (!field(c, at, "params").is_object()) bad(at + "/params", "an object", c.at("params"));
+    if (c.contains("swept") && !c.at("swept").is_object()) bad(at + "/swept", "an object", c.at("swept"));
+  };
+  const json& cells = doc.at("cells");
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const json& c = cells[k];
+    const std::string at = fmt::format("/cells/{}", k);
+    if (!c.is_object()) bad(at, "an object (a cell)", c);
+    const json& index = field(c, at, "cell");
+    if (!index.is_number_unsigned() || index.get<std::uint64_t>() != k) bad(at + "/cell", std::to_string(k), index);
+    if (c.contains("key") && !c.at("key").is_string()) bad(at + "/key", "a string", c.at("key"));
+    const json& budget = field(c, at, "budget");
+    if (!budget.is_number_integer() || budget.get<std::int64_t>() < 1) bad(at + "/budget", "an integer >= 1", budget);
+    component(field(c, at, "problem"), at + "/problem");
+    component(field(c, at, "optimizer"), at + "/optimizer");
+    const json& noise = field(c, at, "noise");
+    if (!noise.is_object()) bad(at + "/noise", "an object (label, layers)", noise);
+    text(noise, at + "/noise", "label");
+    const json& layers = field(noise, at + "/noise", "layers");
+    if (!layers.is_array()) bad(at + "/noise/layers", "an array of components", layers);
+    for (std::size_t l = 0; l < layers.size(); ++l) component(layers[l], fmt::format("{}/noise/layers/{}", at, l));
+  }
 }
 
 json ResultsStore::cells_document(const Matrix& matrix) {

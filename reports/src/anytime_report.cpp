@@ -6,13 +6,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
 #include <set>
-#include <thread>
 
 namespace noisebench::reports::detail {
 
@@ -159,21 +157,13 @@ void read_curves(const ResultsData& data, AnytimeContent& a, unsigned threads) {
     std::map<std::size_t, std::size_t> next;
     for (std::size_t j = 0; j < jobs.size(); ++j) slot[j] = next[jobs[j].cell]++;
   }
-  std::atomic<std::size_t> cursor{0};
-  auto work = [&] {
-    for (std::size_t j; (j = cursor.fetch_add(1)) < jobs.size();) {
-      CellView& v = a.cells[jobs[j].cell];
-      const RunRecord& r = *jobs[j].run;
-      const ProblemView& p = a.problems[v.problem];
-      const bool ok = r.status == "ok";
-      v.curves[slot[j]] =
-          make_curve(ok ? data.trace(r) : std::vector<TracePoint>{}, r.evaluations, p.sense, ok, p.proxy);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  for_each_index(threads, jobs.size(), [&](std::size_t j) {
+    CellView& v = a.cells[jobs[j].cell];
+    const RunRecord& r = *jobs[j].run;
+    const ProblemView& p = a.problems[v.problem];
+    const bool ok = r.status == "ok";
+    v.curves[slot[j]] = make_curve(ok ? data.trace(r) : std::vector<TracePoint>{}, r.evaluations, p.sense, ok, p.proxy);
+  });
 }
 
 /// ERT per cell and target.

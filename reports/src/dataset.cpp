@@ -187,8 +187,10 @@ std::vector<TracePoint> parse_trace(const std::string& csv) {
     auto field = [&](int c) { return c >= 0 && c < static_cast<int>(f.size()) ? parse_number(f[c]) : kNaN; };
     TracePoint p;
     const double it = field(ci), ev = field(ce);
-    p.iteration = std::isfinite(it) ? static_cast<std::int64_t>(it) : static_cast<std::int64_t>(out.size());
-    p.evaluations = std::isfinite(ev) ? static_cast<std::int64_t>(ev) : 0;
+    // In range of the integers (ResultsStore::check_trace refuses others).
+    const auto whole = [](double v) { return std::isfinite(v) && v >= 0 && v < 0x1p63; };
+    p.iteration = whole(it) ? static_cast<std::int64_t>(it) : static_cast<std::int64_t>(out.size());
+    p.evaluations = whole(ev) ? static_cast<std::int64_t>(ev) : 0;
     p.true_value = field(ct);
     p.believed = field(cb);
     p.population_mean = field(cp);
@@ -319,7 +321,9 @@ class ProblemFacts {
       apply(ci, it->second);
     } else if (registry_ && registry_->find(ci.problem_plugin)) {
       try {
-        const auto p = registry_->create_problem(ci.problem_plugin, ci.problem_params);
+        // Resolved again against the schema: a stored parameter out of its range
+        // is refused before the plugin sees it (cells.json may have been edited).
+        const auto p = registry_->make_problem(ci.problem_plugin, ci.problem_params);
         const ProblemInfo info = p->info();
         apply(ci, info);
         known_[key] = info;

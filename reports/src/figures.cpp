@@ -346,18 +346,8 @@ void render_figures(std::vector<Figure>& figs, const fs::path& dir, const Figure
   }
   std::vector<int> rcs(batches.size(), 0);
   std::vector<std::string> errors(batches.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t b; (b = next.fetch_add(1)) < batches.size();) {
-      rcs[b] = run_gnuplot(o.gnuplot, dir / "figures", batches[b], errors[b]);
-    }
-  };
-  {
-    std::vector<std::thread> pool;
-    for (std::size_t p = 1; p < std::min(procs, batches.size()); ++p) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-  }
+  for_each_index(static_cast<unsigned>(procs), batches.size(),
+                 [&](std::size_t b) { rcs[b] = run_gnuplot(o.gnuplot, dir / "figures", batches[b], errors[b]); });
   for (int rc : rcs) {
     if (rc == 127 || rc == 126) {
       notes.push_back(
@@ -390,21 +380,12 @@ std::vector<Figure> write_figures(const ResultsData& data, const std::vector<Com
   // Each pair's traces are read once for both kinds; pairs are done on
   // `processes` threads (distinct files), their figures kept in pair order.
   std::vector<std::vector<Figure>> conv(pairs.size()), pop(pairs.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < pairs.size();) {
-      std::vector<Traces> per_cell;
-      for (const CellInfo* c : pairs[k].cells) per_cell.push_back(ok_traces(data, *c));
-      convergence(per_cell, pairs[k], report_dir, options, png, conv[k]);
-      population(per_cell, pairs[k], report_dir, options, png, pop[k]);
-    }
-  };
-  {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < detail::gnuplot_processes(options); ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-  }
+  detail::for_each_index(detail::gnuplot_processes(options), pairs.size(), [&](std::size_t k) {
+    std::vector<Traces> per_cell;
+    for (const CellInfo* c : pairs[k].cells) per_cell.push_back(ok_traces(data, *c));
+    convergence(per_cell, pairs[k], report_dir, options, png, conv[k]);
+    population(per_cell, pairs[k], report_dir, options, png, pop[k]);
+  });
   for (auto& v : conv) figs.insert(figs.end(), v.begin(), v.end());
   for (auto& v : pop) figs.insert(figs.end(), v.begin(), v.end());
   for (const auto& t : tables) final_bars(t, report_dir, options, png, figs);

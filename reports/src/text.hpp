@@ -4,7 +4,9 @@
 
 #include <noisebench/results.hpp>
 
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace noisebench::reports::detail {
@@ -24,8 +26,14 @@ std::string csv_field(const std::string& s);
 /// A file-name-safe form of a label: [A-Za-z0-9._-] kept, runs of others ->
 /// '_', and never a name that starts with '.' (so never "." or "..", which
 /// would write into or above the output directory, nor a hidden file): the
-/// leading dots become '_'.
+/// leading dots become '_'. At most 120 bytes: a longer one is cut to 111
+/// and ends in '_' and 8 hex digits of a hash of `s`.
 std::string slug(const std::string& s);
+
+/// Calls fn(0) ... fn(n - 1) on `threads` threads (this one among them),
+/// each index once. The first exception thrown stops the handing out of
+/// indices and is rethrown here once every thread has ended.
+void for_each_index(unsigned threads, std::size_t n, const std::function<void(std::size_t)>& fn);
 
 /// A number with `digits` significant digits; "-" for NaN.
 std::string num(double v, int digits = 4);

@@ -461,7 +461,21 @@ TEST(StoreReader, DamagedOrMissingTracesAreFlagged) {
   test::write_file(t1, header + "0,10,5,,,\n@@garbage@@\n");
   EXPECT_NE(trace_error().find(": line 3: a row must have 6 fields, got 1"), std::string::npos) << trace_error();
   test::write_file(t1, header + "0,10,5,,,\nx,20,3,,,\n");
-  EXPECT_NE(trace_error().find(": line 3: field 1 must be a whole number >= 0, got \"x\""), std::string::npos)
+  EXPECT_NE(trace_error().find(": line 3: field 1 must be a whole number in [0, 2^63), got \"x\""), std::string::npos)
+      << trace_error();
+  // Counts that no 64-bit integer holds, counts that go down, and a header
+  // that names a column twice are damage too.
+  for (const char* count : {"9223372036854775808", "1e20", "99999999999999999999999"}) {
+    test::write_file(t1, header + "0,10,5,,,\n1," + count + ",3,,,\n");
+    EXPECT_NE(trace_error().find(std::string(": line 3: field 2 must be a whole number in [0, 2^63), got \"") + count),
+              std::string::npos)
+        << count << ": " << trace_error();
+  }
+  test::write_file(t1, header + "0,10,5,,,\n1,4,3,,,\n");
+  EXPECT_NE(trace_error().find(": line 3: evaluations must not decrease, got 4 after 10"), std::string::npos)
+      << trace_error();
+  test::write_file(t1, "iteration,evaluations,true_value,true_value\n0,10,5,4\n");
+  EXPECT_NE(trace_error().find(": line 1: the header names column \"true_value\" twice"), std::string::npos)
       << trace_error();
   // What the reports could not read as a number (they use std::from_chars)
   // is damage, not a value read as missing.
@@ -547,10 +561,43 @@ TEST(StoreReader, CellsJsonIsReadThroughTheStoreWithItsOwnErrors) {
     ResultsStore::read_cells(dir.path());
     ADD_FAILURE() << "cells that are not an array accepted";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "cells.json").string() + ": cells must be an array of the store's cells");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "cells.json").string() + ": cells must be an array of the store's cells, got 3 (at /cells)");
   }
   const Matrix m = small(4);
   { ResultsStore store(dir / "s", m, false, json::object()); }
+  // Every field a reader takes as it is, damaged in turn: one line naming
+  // the field, the rule and the pointer (report, export, replay and merge
+  // read cells.json through read_cells).
+  const json good = ResultsStore::cells_document(m);
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> damaged = {
+      {[](json& c) { c.erase("runs"); }, "runs is missing (at /runs)"},
+      {[](json& c) { c["runs"] = 1e12; }, "runs must be an integer in [0, 2147483647], got 1000000000000.0 (at /runs)"},
+      {[](json& c) { c["cells"][0] = nullptr; }, "cells 0 must be an object (a cell), got null (at /cells/0)"},
+      {[](json& c) { c["cells"][0]["cell"] = 1; }, "cell must be 0, got 1 (at /cells/0/cell)"},
+      {[](json& c) { c["cells"][0]["key"] = 5; }, "key must be a string, got 5 (at /cells/0/key)"},
+      {[](json& c) { c["cells"][0]["budget"] = "x"; },
+       "budget must be an integer >= 1, got \"x\" (at /cells/0/budget)"},
+      {[](json& c) { c["cells"][0].erase("problem"); }, "problem is missing (at /cells/0/problem)"},
+      {[](json& c) { c["cells"][0]["optimizer"]["label"] = 5; },
+       "label must be a string, got 5 (at /cells/0/optimizer/label)"},
+      {[](json& c) { c["cells"][0]["problem"]["params"] = json::array(); },
+       "params must be an object, got [] (at /cells/0/problem/params)"},
+      {[](json& c) { c["cells"][0]["noise"]["layers"] = json::array({5}); },
+       "layers 0 must be an object (a component: plugin, label, params), got 5 (at /cells/0/noise/layers/0)"},
+      {[](json& c) { c["cells"][0]["noise"].erase("label"); }, "label is missing (at /cells/0/noise/label)"},
+  };
+  for (const auto& [damage, message] : damaged) {
+    json c = good;
+    damage(c);
+    test::write_file(dir / "cells.json", c.dump());
+    try {
+      ResultsStore::read_cells(dir.path());
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), (dir / "cells.json").string() + ": " + message);
+    }
+  }
   const json cells = ResultsStore::read_cells(dir / "s");
   EXPECT_EQ(cells, ResultsStore::cells_document(m));
   EXPECT_EQ(cells.at("runs"), 4);

@@ -202,3 +202,26 @@ TEST(Replay, AGivenPointGoesToAFileOfItsOwn) {
   EXPECT_EQ(names().size(), 3u);
   EXPECT_EQ(test::read_file(own), recording);
 }
+
+TEST(Replay, StoredParametersAreCheckedAgainstTheSchemaAgain) {
+  // A cells.json edited by hand: a dimension beyond the schema's range was
+  // handed to the plugin as it was, which then allocated for a billion
+  // variables. Replay refuses it; report and export note it and go on.
+  test::TempDir dir;
+  robot_and_sphere_stores(dir);
+  const auto cells_file = dir / "s" / "cells.json";
+  nlohmann::json cells = nlohmann::json::parse(test::read_file(cells_file));
+  cells["cells"][0]["problem"]["params"]["dimension"] = 1000000000;
+  test::write_file(cells_file, cells.dump());
+  const std::string s = (dir / "s").string();
+  const std::string refused = "sphere: dimension must be an integer in [1, 100000], got 1000000000 (at /dimension)";
+  auto r = test::noisebench("replay '" + s + "' --cell 0 --run 0 --x 0,0");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, "noisebench: error: " + refused + "\n");
+  r = test::noisebench("report '" + s + "' --no-figures --no-anytime -o '" + (dir / "r").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("sense of problem sphere (" + refused + ") unknown: taken as minimised"), std::string::npos)
+      << r.out;
+  r = test::noisebench("export '" + s + "' -o '" + (dir / "e").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+}

@@ -215,8 +215,19 @@ class ResultsStore {
 
   /// The store's cells.json, an object whose `cells` is an array of the
   /// store's cells (and `runs` the runs per cell). ConfigError when it is
-  /// missing ("DIR: no cells.json: not a results directory") or not such an object.
+  /// missing ("DIR: no cells.json: not a results directory") or not such an
+  /// object (check_cells).
   static nlohmann::json read_cells(const std::filesystem::path& dir);
+
+  /// Throws ConfigError, in one line naming `where` and the JSON pointer,
+  /// unless `doc` has the shape cells_document writes: `runs` an integer in
+  /// [0, 2^31 - 1], and cell k of `cells` an object with `cell` k, a string
+  /// `key`, an integer `budget` >= 1, `problem` and `optimizer` objects with
+  /// a string `plugin` and `label`, an object `params` and (when present)
+  /// `swept`, and `noise` an object with a string `label` and an array
+  /// `layers` of such components. Every reader of a store may then take
+  /// these fields as they are.
+  static void check_cells(const nlohmann::json& doc, const std::string& where);
 
   /// The cells.json document of a matrix: each cell's resolved components and parameters.
   static nlohmann::json cells_document(const Matrix& matrix);

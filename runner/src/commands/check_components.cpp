@@ -349,8 +349,8 @@ CheckResult judge_run(const std::string& name, const RunRecord& first) {
     return fail(fmt::format("reported {} evaluations, the objective counted {}", t.evaluations.back(), first.used));
   }
   return CheckResult{true, name, "run",
-                     fmt::format("{} iterations, {} evaluations, f(recommendation) = {:.3g}", t.iterations.size(),
-                                 first.used, r.recommendation.squaredNorm())};
+                     fmt::format("{} iteration reports, {} evaluations, f(recommendation) = {:.3g}",
+                                 t.iterations.size(), first.used, r.recommendation.squaredNorm())};
 }
 
 /// bounds: every candidate of the first run inside the problem's bounds.

@@ -48,7 +48,8 @@ Shared read_shared(const std::vector<fs::path>& dirs) {
                                     store_part_name(StorePart::matrix), store_part_name(StorePart::runs)));
     }
     const json m = ResultsStore::read_document(d, StorePart::matrix);
-    const json c = ResultsStore::read_document(d, StorePart::cells);
+    // Required, and of the shape every reader of the merged store relies on.
+    const json c = ResultsStore::read_cells(d);
     if (i == 0) {
       s.matrix = m;
       s.cells = c;

@@ -115,7 +115,9 @@ int replay_command(const ReplayOptions& o, const Globals& g) {
     }
   }
   const auto reg = g.registry();
-  auto p = reg->create_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
+  // Resolved again against the schema: a stored parameter out of its range
+  // is refused before the plugin sees it.
+  auto p = reg->make_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
   const ProblemInfo info = p->info();
   if (static_cast<int>(x.size()) != info.dimension) {
     throw ConfigError(fmt::format("replay: the point must have {} values, got {}", info.dimension, x.size()));
