@@ -574,12 +574,8 @@ std::string ResultsStore::describe_bad(const fs::path& file, const StoreContents
   return s;
 }
 
-namespace {
-
-/// What is wrong with each record's trace file (nullopt: sound, or no
-/// trace). The files are checked on all cores (up to 8); what is found does
-/// not depend on how many.
-std::vector<std::optional<std::string>> damaged_traces(const fs::path& dir, const std::vector<RunRecord>& runs) {
+std::vector<std::optional<std::string>> ResultsStore::damaged_traces(const fs::path& dir,
+                                                                     const std::vector<RunRecord>& runs) {
   std::vector<std::optional<std::string>> problems(runs.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors;  // out of memory in a reader, thrown after the join
@@ -616,10 +612,12 @@ std::vector<std::optional<std::string>> damaged_traces(const fs::path& dir, cons
   return problems;
 }
 
+namespace {
+
 /// Clears the trace of each record whose trace file is missing or damaged; the
 /// number of them and a line naming the first.
 std::pair<std::size_t, std::string> drop_damaged_traces(const fs::path& dir, std::vector<RunRecord>& runs) {
-  const auto problems = damaged_traces(dir, runs);
+  const auto problems = ResultsStore::damaged_traces(dir, runs);
   std::size_t damaged = 0;
   std::string first;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -971,7 +969,7 @@ void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
 /// that the store reads whole afterwards.
 void refuse_damaged_traces(const fs::path& dir, StoreText& t) {
   StoreContents& c = t.contents;
-  const auto problems = damaged_traces(dir, c.runs);
+  const auto problems = ResultsStore::damaged_traces(dir, c.runs);
   if (std::none_of(problems.begin(), problems.end(), [](const auto& p) { return p.has_value(); })) return;
   std::map<std::size_t, std::string> why;  // line -> reason
   std::vector<RunRecord> runs;

@@ -377,8 +377,9 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   EXPECT_EQ(damaged.exit_code, 2) << damaged.out;
   EXPECT_NE(damaged.out.find("manifest.json"), std::string::npos) << damaged.out;
   EXPECT_FALSE(fs::exists(dir / "d")) << "nothing of a failed merge is left";
-  // A trace that is a folder fails the merge once it has begun writing:
-  // what it wrote into the directory it created is removed.
+  // A trace that is a folder, cut short or missing is refused before
+  // anything is written (report and export would refuse the merged store);
+  // with --skip-bad the run is merged without it.
   ASSERT_EQ(test::noisebench("run " + m + " --out " + q(dir / "a3") + " -q --shard 2/2").exit_code, 0);
   std::string text = test::read_file(dir / "a3" / "runs.jsonl");
   ASSERT_FALSE(text.empty());
@@ -389,9 +390,31 @@ TEST(Scale, BadShardsAndMergesAreRefused) {
   fs::create_directories(dir / "a3" / "traces" / "folder");
   const auto folder = test::noisebench("merge " + q(dir / "a") + " " + q(dir / "a3") + " --out " + q(dir / "e"));
   EXPECT_EQ(folder.exit_code, 2) << folder.out;
+  const std::string where = "(the trace of cell " + std::to_string(record.at("cell").get<int>()) + " run " +
+                            std::to_string(record.at("run").get<int>()) + ")";
+  const std::string hint = "; pass --skip-bad to merge the runs without those traces\n";
   EXPECT_EQ(folder.out, "noisebench: error: merge: " + (dir / "a3" / "traces" / "folder").string() +
-                            " (a run's trace) must be a regular file\n");
+                            ": not a regular file " + where + hint);
   EXPECT_FALSE(fs::exists(dir / "e")) << "nothing of a failed merge is left";
+  fs::remove(dir / "a3" / "traces" / "folder");
+  record["trace"] = "traces/cut.csv";
+  test::write_file(dir / "a3" / "runs.jsonl", text.substr(0, last) + record.dump() + "\n");
+  test::write_file(dir / "a3" / "traces" / "cut.csv", "iteration,evaluations\n0,1");
+  const auto cut = test::noisebench("merge " + q(dir / "a") + " " + q(dir / "a3") + " --out " + q(dir / "e"));
+  EXPECT_EQ(cut.exit_code, 2) << cut.out;
+  EXPECT_EQ(cut.out, "noisebench: error: merge: " + (dir / "a3" / "traces" / "cut.csv").string() +
+                         ": line 2: incomplete (no newline: the file was cut short) " + where + hint);
+  EXPECT_FALSE(fs::exists(dir / "e"));
+  const auto skipped =
+      test::noisebench("merge " + q(dir / "a") + " " + q(dir / "a3") + " --out " + q(dir / "e") + " --skip-bad");
+  EXPECT_EQ(skipped.exit_code, 0) << skipped.out;
+  EXPECT_NE(skipped.out.find("merge: warning: 1 run merged without its damaged trace (--skip-bad); the records are "
+                             "kept"),
+            std::string::npos)
+      << skipped.out;
+  EXPECT_FALSE(fs::exists(dir / "e" / "traces" / "cut.csv"));
+  EXPECT_EQ(test::noisebench("report " + q(dir / "e") + " --no-figures --no-anytime").exit_code, 0)
+      << "the merged store is read without --skip-bad";
 }
 
 TEST(Scale, PluginFaultsFailOnlyTheirRuns) {

@@ -102,6 +102,12 @@ TEST(CheckPluginCommand, UsageErrors) {
   const auto params = noisebench("check-plugin " + fixture("faulty") + " --params '[1]'");
   EXPECT_EQ(params.exit_code, 2) << params.out;
   EXPECT_NE(params.out.find("check-plugin: --params must be a JSON object, got [1]"), std::string::npos) << params.out;
+  // A key given twice is refused, as in a matrix, not the last one kept.
+  const auto twice = noisebench("check-plugin " + fixture("faulty") + R"( --params '{"mode": "ok", "mode": "throw"}')");
+  EXPECT_EQ(twice.exit_code, 2) << twice.out;
+  EXPECT_EQ(twice.out,
+            "noisebench: error: check-plugin: --params: key 'mode' must appear once in an object, got it twice (at "
+            "/mode)\n");
 }
 
 }  // namespace

@@ -193,6 +193,13 @@ class ResultsStore {
   /// ending with a newline. Returns "line N: reason", or nullopt when sound.
   static std::optional<std::string> check_trace(std::string_view csv);
 
+  /// What is wrong with each record's trace file, in the records' order
+  /// (nullopt: sound, or no trace): a link, missing, not a regular file, or
+  /// what check_trace finds. Checked on all cores (up to 8); what is found
+  /// does not depend on how many.
+  static std::vector<std::optional<std::string>> damaged_traces(const std::filesystem::path& dir,
+                                                                const std::vector<RunRecord>& runs);
+
   /// One line describing the bad lines of `contents`, or "" when there are none.
   static std::string describe_bad(const std::filesystem::path& file, const StoreContents& contents);
 

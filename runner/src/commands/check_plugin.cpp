@@ -218,11 +218,9 @@ int check_plugin_command(const CheckPluginOptions& o, const std::vector<std::str
   options.budget = o.budget;
   if (!o.params.empty()) {
     const std::string shown = o.params.size() > 60 ? o.params.substr(0, 57) + "..." : o.params;
-    try {
-      options.params = parse_json_text(o.params, "check-plugin: --params");
-    } catch (const ConfigError&) {
-      throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
-    }
+    // As a matrix is read: malformed JSON says where, and a key given twice
+    // is refused, not the last one kept.
+    options.params = parse_json_text(o.params, "check-plugin: --params");
     if (!options.params.is_object()) {
       throw ConfigError(fmt::format("check-plugin: --params must be a JSON object, got {}", shown));
     }

@@ -16,6 +16,7 @@
 #include "commands/commands.hpp"
 
 #include <noisebench/error.hpp>
+#include <noisebench/matrix.hpp>
 #include <noisebench/params.hpp>
 #include <noisebench/problem.hpp>
 #include <noisebench/rng.hpp>
@@ -86,12 +87,9 @@ std::vector<double> parse_point(const std::string& line, const std::string& wher
 
 /// --params: a JSON object.
 nlohmann::json parse_params(const std::string& text) {
-  nlohmann::json params;
-  try {
-    params = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(text)));
-  }
+  // As a matrix is read: malformed JSON says where, and a key given twice
+  // is refused, not the last one kept.
+  const nlohmann::json params = parse_json_text(text, "evaluate: --params");
   if (!params.is_object()) {
     throw ConfigError(fmt::format("evaluate: --params must be a JSON object, got {}", show_value(params)));
   }
@@ -119,7 +117,24 @@ Points read_points(const EvaluateOptions& o, int dimension) {
   const std::string source = from_stdin ? "stdin" : o.points;
   Points points;
   std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
+  // A point's line is at most 64 bytes a coordinate (a double in full takes
+  // 24): a longer one is not a point, and reading on (a file without line
+  // breaks, /dev/zero) would only fill the memory.
+  const std::size_t max_line = 64 * (static_cast<std::size_t>(dimension) + 1) + 4096;
+  const auto next_line = [&](std::size_t number) {
+    line.clear();
+    std::streambuf* buf = in.rdbuf();
+    for (int c; (c = buf->sbumpc()) != std::char_traits<char>::eof();) {
+      if (c == '\n') return true;
+      if (line.size() == max_line) {
+        throw ConfigError(fmt::format("evaluate: line {} of {} must be at most {} bytes ({} coordinates), got more",
+                                      number, source, max_line, dimension));
+      }
+      line.push_back(static_cast<char>(c));
+    }
+    return !line.empty();
+  };
+  for (std::size_t number = 1; next_line(number); ++number) {
     line = trim(line);
     if (line.empty() || line.front() == '#') continue;
     const std::string where = fmt::format("line {} of {}", number, source);

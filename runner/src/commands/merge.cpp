@@ -68,19 +68,40 @@ Shared read_shared(const std::vector<fs::path>& dirs) {
   return s;
 }
 
-/// Every store's runs read and checked before anything is written; the number of bad lines skipped.
-std::size_t read_runs_of(const std::vector<fs::path>& dirs, bool skip_bad, std::vector<StoreText>& texts) {
+/// One store's runs, read and checked before anything is written.
+struct Input {
+  StoreText text;
+  /// What is wrong with each valid line's trace (nullopt: sound or none).
+  std::vector<std::optional<std::string>> damaged;
+};
+
+/// Every store's runs and traces read and checked before anything is
+/// written: bad lines and damaged traces are refused unless `skip_bad`; the
+/// number of bad lines skipped.
+std::size_t read_runs_of(const std::vector<fs::path>& dirs, bool skip_bad, std::vector<Input>& inputs) {
   std::size_t skipped = 0;
-  texts.resize(dirs.size());
+  inputs.resize(dirs.size());
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    texts[i] = ResultsStore::read_text(dirs[i], StoreLayout::read(dirs[i]));
-    const StoreContents& c = texts[i].contents;
-    if (c.bad.empty()) continue;
-    if (!skip_bad) {
+    inputs[i].text = ResultsStore::read_text(dirs[i], StoreLayout::read(dirs[i]));
+    const StoreContents& c = inputs[i].text.contents;
+    if (!c.bad.empty() && !skip_bad) {
       throw ConfigError(fmt::format("merge: {}; pass --skip-bad to merge without them",
                                     ResultsStore::describe_bad(store_path(dirs[i], StorePart::runs), c)));
     }
     skipped += c.bad.size();
+    // A trace that report and export would refuse is refused here, not
+    // copied into a store that then cannot be read.
+    inputs[i].damaged = ResultsStore::damaged_traces(dirs[i], c.runs);
+    for (std::size_t k = 0; k < c.runs.size(); ++k) {
+      if (!inputs[i].damaged[k]) continue;
+      if (!skip_bad) {
+        throw ConfigError(
+            fmt::format("merge: {}: {} (the trace of cell {} run {}); pass --skip-bad to merge the "
+                        "runs without those traces",
+                        ResultsStore::trace_path(dirs[i], c.runs[k]).string(), *inputs[i].damaged[k], c.runs[k].cell,
+                        c.runs[k].run));
+      }
+    }
   }
   return skipped;
 }
@@ -93,15 +114,18 @@ struct Kept {
 
 struct Tally {
   std::map<std::pair<std::size_t, int>, Kept> kept;
-  std::size_t duplicates = 0, conflicts = 0, missing_traces = 0;
+  std::size_t duplicates = 0, conflicts = 0, missing_traces = 0, dropped_traces = 0;
   json sources = json::array();
 };
 
-/// Streams the valid lines of store `i` into `writer`, byte for byte, with their traces.
-void merge_one(const std::vector<fs::path>& dirs, std::size_t i, const StoreText& text, StoreWriter& writer, Tally& t) {
+/// Streams the valid lines of store `i` into `writer`, byte for byte, with
+/// their traces; a line whose trace is damaged (merged with --skip-bad)
+/// goes without it.
+void merge_one(const std::vector<fs::path>& dirs, std::size_t i, const Input& input, StoreWriter& writer, Tally& t) {
   std::size_t lines = 0;
-  for (const std::string_view line : text.valid_lines()) {
+  for (const std::string_view line : input.text.valid_lines()) {
     json j = json::parse(line);
+    const bool damaged = input.damaged[lines].has_value();
     ++lines;
     const std::pair<std::size_t, int> key{j.at("cell").get<std::size_t>(), j.at("run").get<int>()};
     for (const auto& f : timing_fields()) j.erase(f);
@@ -113,6 +137,13 @@ void merge_one(const std::vector<fs::path>& dirs, std::size_t i, const StoreText
         std::cerr << fmt::format("merge: warning: cell {} run {} differs between {} and {}; keeping the first\n",
                                  key.first, key.second, dirs[it->second.source].string(), dirs[i].string());
       }
+      continue;
+    }
+    if (damaged) {
+      json without = json::parse(line);
+      without["trace"] = "";
+      writer.add_line(without.dump());
+      ++t.dropped_traces;
       continue;
     }
     writer.add_line(line);
@@ -145,6 +176,12 @@ void print_outcome(const std::vector<fs::path>& dirs, const fs::path& out, const
         "merge: warning: skipped {} bad lines (--skip-bad); the merged store holds only valid "
         "records\n",
         skipped);
+  }
+  if (t.dropped_traces > 0) {
+    std::cerr << fmt::format(
+        "merge: warning: {} run{} merged without {} damaged trace{} (--skip-bad); the records are kept\n",
+        t.dropped_traces, t.dropped_traces == 1 ? "" : "s", t.dropped_traces == 1 ? "its" : "their",
+        t.dropped_traces == 1 ? "" : "s");
   }
   if (t.missing_traces > 0) {
     std::cerr << fmt::format("merge: warning: {} recorded traces were missing from their stores\n", t.missing_traces);
@@ -194,14 +231,14 @@ void merge_into(StoreWriter& writer, const std::vector<std::string>& inputs, con
   const std::vector<fs::path> dirs(inputs.begin(), inputs.end());
   const Shared shared = read_shared(dirs);
   writer.refuse_links();
-  std::vector<StoreText> texts;
-  const std::size_t skipped = read_runs_of(dirs, skip_bad, texts);
+  std::vector<Input> read;
+  const std::size_t skipped = read_runs_of(dirs, skip_bad, read);
   // Every manifest is read again below, once writing has begun: a damaged
   // one is refused now, before anything is written.
   for (const auto& dir : dirs) ResultsStore::read_document(dir, StorePart::manifest);
   writer.begin();
   Tally tally;
-  for (std::size_t i = 0; i < dirs.size(); ++i) merge_one(dirs, i, texts[i], writer, tally);
+  for (std::size_t i = 0; i < dirs.size(); ++i) merge_one(dirs, i, read[i], writer, tally);
   writer.finish(shared.matrix, shared.cells, merged_manifest(dirs[0], tally, g));
   print_outcome(dirs, out, shared.cells, skipped, tally, g);
 }
