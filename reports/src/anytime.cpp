@@ -114,7 +114,12 @@ AnytimeOptions parse_anytime_options(const json& report, const std::string& file
       if (!v.is_array() || v.empty()) bad_at(file, "/report/targets/values", "be a non-empty array of numbers", v);
       o.absolute.clear();
       for (std::size_t i = 0; i < v.size(); ++i) {
-        o.absolute.push_back(number_at(v[i], file, fmt::format("/report/targets/values/{}", i)));
+        const std::string at = fmt::format("/report/targets/values/{}", i);
+        const double x = number_at(v[i], file, at);
+        if (std::find(o.absolute.begin(), o.absolute.end(), x) != o.absolute.end()) {
+          bad_at(file, at, "hold each target once", v[i]);
+        }
+        o.absolute.push_back(x);
       }
     }
   }

@@ -159,7 +159,20 @@ TEST(AnytimeReport, BadOptionsExitWithStatus2) {
       {"--target-range=-8,2",
        "report: target range must go from a larger to a smaller delta-f exponent (e.g. 2 to -8), got [-8.0,2.0]"},
       {"--targets-per-decade 0", "report: targets per decade must be in [1, 100], got 0"},
-      {"--budgets 10,0.5", "report: --budgets must be positive whole evaluation counts, got '10,0.5'"},
+      {"--budgets 10,0.5", "report: --budgets must be whole evaluation counts in [1, 9e15], got 0.5 in '10,0.5'"},
+      // Read as strictly as the matrix's report section.
+      {"--budgets 100,100", "report: --budgets must list each value once, got 100 twice in '100,100'"},
+      {"--targets 1,1.0", "report: --targets must list each value once, got 1.0 twice in '1,1.0'"},
+      {"--targets 0x10", "report: --targets must be finite numbers separated by commas, got '0x10'"},
+      {"--budgets ' 5,+7'", "report: --budgets must be finite numbers separated by commas, got ' 5,+7'"},
+      {"--budgets 1,,2", "report: --budgets must be finite numbers separated by commas, got '1,,2'"},
+      {"--budgets 9223372036854775807",
+       "report: --budgets must be whole evaluation counts in [1, 9e15], got 9.223372036854776e+18 in "
+       "'9223372036854775807'"},
+      {"--targets 1,2 --targets-per-decade 3",
+       "report: --targets replaces the delta-f grid: give either --targets or --targets-per-decade, not both"},
+      {"--targets 1,2 --target-range 1,0",
+       "report: --targets replaces the delta-f grid: give either --targets or --target-range, not both"},
   };
   for (const auto& [args, message] : cases) {
     std::string out;

@@ -197,6 +197,8 @@ TEST(Anytime, ReportOptionsFromTheMatrix) {
             "m.json: report.budgets must hold positive integers, got 0 (at /report/budgets/1)");
   EXPECT_EQ(message(R"({"budgets": [1000, 10, 10]})"),
             "m.json: report.budgets must hold each budget once, got 10 (at /report/budgets/2)");
+  EXPECT_EQ(message(R"({"targets": {"values": [5, 1, 5.0]}})"),
+            "m.json: report.targets.values must hold each target once, got 5.0 (at /report/targets/values/2)");
   EXPECT_EQ(message(R"({"targets": {"values": []}})"),
             "m.json: report.targets.values must be a non-empty array of numbers, got [] (at /report/targets/values)");
   EXPECT_EQ(message(R"({"targets": {"values": [1, "x"]}})"),

@@ -196,7 +196,7 @@ TEST(ExportAndReportCommands, WriteTheirFilesAndRefuseAMissingStore) {
   EXPECT_TRUE(fs::exists(dir / "out" / "report" / "index.html"));
   r.budgets = "10,0.5";
   EXPECT_EQ(config_error([&] { return report_command(r, g); }),
-            "report: --budgets must be positive whole evaluation counts, got '10,0.5'");
+            "report: --budgets must be whole evaluation counts in [1, 9e15], got 0.5 in '10,0.5'");
   r.budgets.clear();
   r.results = (dir / "missing").string();
   EXPECT_EQ(config_error([&] { return report_command(r, g); }),

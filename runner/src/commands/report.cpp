@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -22,24 +23,27 @@ namespace noisebench::cli {
 
 namespace {
 
-/// Comma-separated numbers of a command-line option; ConfigError naming the option.
+/// Comma-separated numbers of a command-line option, each once, read as
+/// the reports read numbers (std::from_chars: no spaces, no '+', no hex);
+/// ConfigError naming the option.
 std::vector<double> number_list(const std::string& option, const std::string& text) {
   std::vector<double> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    std::size_t used = 0;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item(text.data() + start, comma - start);
     double v = NAN;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) {
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || !std::isfinite(v)) {
       throw ConfigError(fmt::format("report: {} must be finite numbers separated by commas, got '{}'", option, text));
     }
+    if (std::find(out.begin(), out.end(), v) != out.end()) {
+      throw ConfigError(fmt::format("report: {} must list each value once, got {} twice in '{}'", option, item, text));
+    }
     out.push_back(v);
+    if (comma == text.size()) break;
+    start = comma + 1;
   }
-  if (out.empty()) throw ConfigError(fmt::format("report: {} must list at least one number, got '{}'", option, text));
   return out;
 }
 
@@ -48,7 +52,8 @@ std::vector<std::int64_t> budget_list(const std::string& text) {
   std::vector<std::int64_t> b;
   for (double v : number_list("--budgets", text)) {
     if (v < 1 || v != std::floor(v) || v > 9e15) {
-      throw ConfigError(fmt::format("report: --budgets must be positive whole evaluation counts, got '{}'", text));
+      throw ConfigError(
+          fmt::format("report: --budgets must be whole evaluation counts in [1, 9e15], got {} in '{}'", v, text));
     }
     b.push_back(static_cast<std::int64_t>(v));
   }
@@ -99,7 +104,16 @@ reports::ReportOptions report_options(const ReportOptions& o) {
     }
     options.anytime.exponents = std::make_pair(r[0], r[1]);
   }
-  if (!o.targets.empty()) options.anytime.absolute = number_list("--targets", o.targets);
+  if (!o.targets.empty()) {
+    // As in a matrix's report.targets: absolute values or the grid, not both.
+    if (o.per_decade != -1 || !o.target_range.empty()) {
+      throw ConfigError(
+          fmt::format("report: --targets replaces the delta-f grid: give either --targets or {}, not "
+                      "both",
+                      o.per_decade != -1 ? "--targets-per-decade" : "--target-range"));
+    }
+    options.anytime.absolute = number_list("--targets", o.targets);
+  }
   if (!o.budgets.empty()) options.anytime.budgets = budget_list(o.budgets);
   return options;
 }
