@@ -345,6 +345,7 @@ std::string read_runs_file(const fs::path& dir) {
   const fs::path file = store_path(dir, StorePart::runs);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
+    if (fs::exists(file, ec)) throw ConfigError(fmt::format("{}: must be a regular file", file.string()));
     throw ConfigError(fmt::format("{}: no runs.jsonl: not a results directory", dir.string()));
   }
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
@@ -589,7 +590,9 @@ std::vector<std::optional<std::string>> ResultsStore::damaged_traces(const fs::p
         if (fs::is_symlink(file, ec))
           problems[k] = "a symbolic link, not a trace";
         else if (!fs::exists(file, ec))
-          problems[k] = "missing";
+          problems[k] = fs::exists(file.parent_path(), ec) && !fs::is_directory(file.parent_path(), ec)
+                            ? "missing: the store's traces is not a directory"
+                            : "missing";
         else if (!fs::is_regular_file(file, ec))
           problems[k] = "not a regular file";
         else

@@ -651,3 +651,37 @@ TEST(WriteFile, CreatesItsDirectoryReplacesWholeAndRefusesALink) {
   EXPECT_THROW(write_file_atomically(dir / "link", "three\n"), ConfigError);
   EXPECT_EQ(test::read_file(file), "two\n");
 }
+
+TEST(StoreReader, PartsThatAreNotFilesOrFoldersAreNamed) {
+  test::TempDir dir;
+  const Matrix m = small(2);
+  {
+    ResultsStore store(dir / "s", m, false, json::object());
+    RunRecord rec = record(0, 0);
+    rec.trace = store.write_trace(0, 0, "iteration,evaluations\n0,1\n");
+    store.append(rec);
+  }
+  // runs.jsonl a folder: not "no runs.jsonl".
+  std::filesystem::rename(dir / "s" / "runs.jsonl", dir / "runs.jsonl");
+  std::filesystem::create_directory(dir / "s" / "runs.jsonl");
+  try {
+    ResultsStore::read_runs(dir / "s", {false, nullptr, true});
+    ADD_FAILURE() << "a folder read as runs.jsonl";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "s" / "runs.jsonl").string() + ": must be a regular file");
+  }
+  std::filesystem::remove(dir / "s" / "runs.jsonl");
+  std::filesystem::rename(dir / "runs.jsonl", dir / "s" / "runs.jsonl");
+  // traces a file: the trace is missing because of it, and says so.
+  std::filesystem::remove_all(dir / "s" / "traces");
+  test::write_file(dir / "s" / "traces", "x");
+  try {
+    ResultsStore::read_runs(dir / "s", {false, nullptr, true});
+    ADD_FAILURE() << "a trace read from under a file";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("c0000_r0000.csv: missing: the store's traces is not a directory (the trace "
+                                         "of cell 0 run 0)"),
+              std::string::npos)
+        << e.what();
+  }
+}
