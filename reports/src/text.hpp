@@ -31,8 +31,9 @@ std::string csv_field(const std::string& s);
 std::string slug(const std::string& s);
 
 /// Calls fn(0) ... fn(n - 1) on `threads` threads (this one among them),
-/// each index once. The first exception thrown stops the handing out of
-/// indices and is rethrown here once every thread has ended.
+/// each index once. A failure stops the handing out of indices; once every
+/// thread has ended, the exception of the lowest index that failed is
+/// rethrown here (the one a single thread would meet first).
 void for_each_index(unsigned threads, std::size_t n, const std::function<void(std::size_t)>& fn);
 
 /// A number with `digits` significant digits; "-" for NaN.
