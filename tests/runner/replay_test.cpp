@@ -217,7 +217,7 @@ TEST(Replay, StoredParametersAreCheckedAgainstTheSchemaAgain) {
   const std::string refused = "sphere: dimension must be an integer in [1, 100000], got 1000000000 (at /dimension)";
   auto r = test::noisebench("replay '" + s + "' --cell 0 --run 0 --x 0,0");
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_EQ(r.out, "noisebench: error: " + refused + "\n");
+  EXPECT_EQ(r.out, "noisebench: error: replay: cell 0 of " + cells_file.string() + ": " + refused + "\n");
   r = test::noisebench("report '" + s + "' --no-figures --no-anytime -o '" + (dir / "r").string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("sense of problem sphere (" + refused + ") unknown: taken as minimised"), std::string::npos)

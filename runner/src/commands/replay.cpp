@@ -117,7 +117,13 @@ int replay_command(const ReplayOptions& o, const Globals& g) {
   const auto reg = g.registry();
   // Resolved again against the schema: a stored parameter out of its range
   // is refused before the plugin sees it.
-  auto p = reg->make_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
+  std::unique_ptr<Problem> p;
+  try {
+    p = reg->make_problem(problem.at("plugin").get<std::string>(), problem.at("params"));
+  } catch (const ConfigError& e) {
+    throw ConfigError(
+        fmt::format("replay: cell {} of {}: {}", o.cell, store_path(dir, StorePart::cells).string(), e.what()));
+  }
   const ProblemInfo info = p->info();
   if (static_cast<int>(x.size()) != info.dimension) {
     throw ConfigError(fmt::format("replay: the point must have {} values, got {}", info.dimension, x.size()));
