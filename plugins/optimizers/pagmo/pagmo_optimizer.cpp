@@ -222,6 +222,21 @@ Settings Settings::from_json(const nlohmann::json& p, const std::string& subject
     throw ParameterError(subject + ": options.ker must be <= population_size (" + std::to_string(s.population) +
                          ") for gaco, got " + s.options.at("ker").dump());
   }
+  if ((a.name == "pso" || a.name == "pso_gen") && s.options.at("neighb_type").get<std::int64_t>() == 2) {
+    // pagmo2's lbest ring links each particle to neighb_param / 2 others on
+    // each side and reads past its arrays (the process dies) when that is 0
+    // or more than the swarm.
+    const nlohmann::json& k = s.options.at("neighb_param");
+    if (k.get<std::int64_t>() < 2) {
+      throw ParameterError(subject + ": options.neighb_param must be >= 2 for " + a.name +
+                           "'s lbest ring (neighb_type 2: neighb_param / 2 neighbours on each side), got " + k.dump());
+    }
+    if (k.get<std::int64_t>() / 2 > s.population_size()) {
+      throw ParameterError(subject + ": options.neighb_param must be <= 2 x population_size (" +
+                           std::to_string(s.population_size()) + ") for " + a.name +
+                           "'s lbest ring (neighb_type 2), got " + k.dump());
+    }
+  }
   if (s.stochastic == Stochastic::yes && !a.accepts_stochastic) {
     throw ParameterError(subject + ": stochastic must be \"auto\" or \"no\" for " + a.name +
                          ", which refuses stochastic problems, got \"yes\"");

@@ -148,6 +148,26 @@ TEST(PagmoParams, PopulationSizeIsCheckedPerAlgorithm) {
             "pagmo: population_size must be >= 3 for gwo (or 0: automatic), got 2");
   EXPECT_EQ(make_error({{"algorithm", "gaco"}, {"population_size", 30}}),
             "pagmo: options.ker must be <= population_size (30) for gaco, got 63");
+  // pagmo2's lbest ring (pso and pso_gen's default topology) reads past its
+  // arrays with no neighbour on a side or more than the swarm: refused.
+  for (const char* pso : {"pso", "pso_gen"}) {
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"population_size", 1}}),
+              std::string("pagmo: options.neighb_param must be <= 2 x population_size (1) for ") + pso +
+                  "'s lbest ring (neighb_type 2), got 4");
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"options", {{"neighb_param", 1}}}}),
+              std::string("pagmo: options.neighb_param must be >= 2 for ") + pso +
+                  "'s lbest ring (neighb_type 2: neighb_param / 2 neighbours on each side), got 1");
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"population_size", 5}, {"options", {{"neighb_param", 12}}}}),
+              std::string("pagmo: options.neighb_param must be <= 2 x population_size (5) for ") + pso +
+                  "'s lbest ring (neighb_type 2), got 12");
+    // The other topologies take any swarm, and the ring its edge cases.
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"population_size", 1}, {"options", {{"neighb_type", 4}}}}),
+              "(no error)");
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"population_size", 5}, {"options", {{"neighb_param", 11}}}}),
+              "(no error)");
+    EXPECT_EQ(make_error({{"algorithm", pso}, {"population_size", 1}, {"options", {{"neighb_param", 2}}}}),
+              "(no error)");
+  }
   EXPECT_THAT(make_error({{"algorithm", "de"}, {"population_size", -1}}), HasSubstr("population_size must be"));
   EXPECT_EQ(make_error({{"algorithm", "de"}, {"stochastic", "yes"}}),
             "pagmo: stochastic must be \"auto\" or \"no\" for de, which refuses stochastic problems, got \"yes\"");
