@@ -1,4 +1,4 @@
-# Sanitizer and fuzzing builds (docs/running.md, "Sanitizers and fuzzing").
+# Sanitizer and fuzzing builds (docs/hardening.md).
 #
 #   -DNOISEBENCH_SANITIZE=address,undefined   AddressSanitizer + UBSan on every target
 #   -DNOISEBENCH_SANITIZE=thread              ThreadSanitizer (the threaded runner)

@@ -965,6 +965,28 @@ void check_stored_matrix(const fs::path& dir, const Matrix& matrix) {
                     "and resume again, or choose another --out",
                     dir.string(), stored.string()));
   }
+  // The same matrix text can resolve to other parameters (a matrix.json
+  // copied back from another version of the study, plugin defaults that
+  // changed): the recorded runs were made with the store's cells.json, and
+  // runs of two settings must not be mixed in one store.
+  const fs::path cells = store_path(dir, StorePart::cells);
+  std::error_code ec;
+  if (fs::exists(cells, ec) && fs::exists(runs, ec) && fs::file_size(runs, ec) > 0) {
+    json old;
+    try {
+      old = read_json_file(cells);
+    } catch (const ConfigError& e) {
+      throw ConfigError(fmt::format("{}; cannot resume: choose another --out", e.what()));
+    }
+    const json given = ResultsStore::cells_document(matrix);
+    if (old != given) {
+      throw ConfigError(fmt::format(
+          "{}: --resume refused: the runs recorded were made with other cells than the matrix given resolves "
+          "to{} (a matrix.json that was replaced, or plugin defaults that changed); resume with the matrix and "
+          "plugins they were made with, or choose another --out",
+          cells.string(), first_difference(old, given)));
+    }
+  }
 }
 
 /// Resume: a record whose trace is missing or damaged counts as not done.

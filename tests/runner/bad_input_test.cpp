@@ -303,6 +303,21 @@ TEST(BadInput, ResumeWithAnotherMatrixIsRefused) {
   EXPECT_EQ(r3.exit_code, 2);
   EXPECT_NE(r3.out.find("the stored matrix differs from the one given at /optimizers (stored [{"), std::string::npos)
       << r3.out;
+  // The store's matrix.json replaced by the new matrix: the text agrees, but
+  // the runs were made with other cells (cells.json), and are not mixed in.
+  d = good();
+  d["problems"][0]["params"]["dimension"] = 5;
+  test::write_file(dir / "m4.json", d.dump());
+  test::write_file(dir / "out" / "matrix.json", d.dump());
+  const std::string before = test::read_file(dir / "out" / "runs.jsonl");
+  const auto r4 = test::noisebench("run '" + (dir / "m4.json").string() + "'" + out + " --resume");
+  EXPECT_EQ(r4.exit_code, 2) << r4.out;
+  EXPECT_EQ(r4.out, "noisebench: error: " + (dir / "out" / "cells.json").string() +
+                        ": --resume refused: the runs recorded were made with other cells than the matrix given "
+                        "resolves to at /cells/0/problem/params/dimension (stored 3, given 5) (a matrix.json that was "
+                        "replaced, or plugin defaults that changed); resume with the matrix and plugins they were "
+                        "made with, or choose another --out\n");
+  EXPECT_EQ(test::read_file(dir / "out" / "runs.jsonl"), before) << "results already written are kept";
 }
 
 TEST(BadInput, UnknownCommandAndMissingArgument) {
