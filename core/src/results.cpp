@@ -921,6 +921,12 @@ void refuse_linked_parts(const fs::path& dir) {
                                StorePart::manifest, StorePart::rejected}) {
     if (fs::is_symlink(store_path(dir, part))) write_error(store_path(dir, part), ELOOP);
   }
+  // A link among the traces would be refused when its run is written again,
+  // after the resume had begun to change the store: refused now, first.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(store_path(dir, StorePart::traces), ec)) {
+    if (e.is_symlink(ec)) write_error(e.path(), ELOOP);
+  }
 }
 
 /// " at /seed (stored 1, given 2)": where `given` first differs from

@@ -328,6 +328,31 @@ TEST(ResultsStore, SymbolicLinksInTheStoreAreNotFollowed) {
       test::write_file(path, "");
   }
   EXPECT_EQ(test::read_file(dir / "victim"), "precious\n");
+  // A trace that is a link: refused before the resume changes anything
+  // (its record was moved aside first, then the rerun refused the link).
+  const auto store = dir / "store2";
+  {
+    ResultsStore s(store, m, false, json::object());
+    RunRecord rec = record(0, 0);
+    rec.seed = m.seed_of(m.cells[0], 0);
+    rec.trace = s.write_trace(0, 0, "iteration,evaluations\n0,1\n");
+    s.append(rec);
+  }
+  const std::filesystem::path trace = store / "traces" / "c0000_r0000.csv";
+  ASSERT_TRUE(std::filesystem::is_regular_file(trace));
+  std::filesystem::rename(trace, dir / "moved.csv");
+  std::filesystem::create_symlink(dir / "moved.csv", trace);
+  const std::string before = test::read_file(store / "runs.jsonl");
+  try {
+    ResultsStore again(store, m, true, json::object());
+    FAIL() << "a linked trace was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), trace.string() +
+                                         ": is a symbolic link; noisebench does not write through links in a "
+                                         "results or report directory: remove it or choose another output directory");
+  }
+  EXPECT_EQ(test::read_file(store / "runs.jsonl"), before);
+  EXPECT_FALSE(std::filesystem::exists(store / "runs.rejected.jsonl"));
 }
 
 TEST(ResultsStore, AnOutputThatCannotBeAStoreIsAUserError) {
