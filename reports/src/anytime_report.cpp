@@ -86,7 +86,8 @@ std::optional<ProblemView> problem_view(const CellInfo& c, const AnytimeOptions&
           "anytime views (ERT, ECDF, fixed budget) leave out {}: {}; give absolute targets (--targets, or "
           "\"report\": {{\"targets\": {{\"values\": [...]}}}} in the matrix) to include it",
           c.problem,
-          !c.sense_known     ? "its plugin (" + c.problem_plugin + ") was not loaded, so its optimum is not known"
+          !c.sense_known ? "its plugin (" + c.problem_plugin +
+                               ") could not make it (see the note on its sense), so its optimum is not known"
           : c.has_true_value ? std::string("its optimum is not known")
                              : std::string("it has no noise-free value")));
     }

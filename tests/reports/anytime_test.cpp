@@ -313,9 +313,12 @@ TEST(Anytime, ProblemsWithoutOptimumAreLeftOutWithANote) {
   const auto a = noisebench::reports::detail::build_anytime(data, AnytimeOptions{}, 1);
   EXPECT_TRUE(a.problems.empty());
   ASSERT_FALSE(a.notes.empty());
-  // Without the registry no plugin is loaded: the note says so, not only
-  // that the optimum is unknown.
-  EXPECT_NE(a.notes.front().find(": its plugin (bbob) was not loaded, so its optimum is not known; give absolute"),
+  // Without the registry no plugin is loaded: the note says the plugin
+  // could not make the problem (the sense note says why), not only that the
+  // optimum is unknown.
+  EXPECT_NE(a.notes.front().find(
+                ": its plugin (bbob) could not make it (see the note on its sense), so its optimum is not known; give "
+                "absolute"),
             std::string::npos)
       << a.notes.front();
   // Absolute targets include them.
