@@ -489,30 +489,16 @@ StoreLayout StoreLayout::read(const fs::path& dir) {
 StoreLayout StoreLayout::from_documents(const json& c, const json& m, const std::string& where) {
   StoreLayout l;
   if (!c.is_null()) {
-    if (!c.is_object() || !c.contains("cells") || !c.at("cells").is_array()) {
-      throw ConfigError(fmt::format("{}: cells must be an array of the store's cells, got {}", where,
-                                    c.is_object() && c.contains("cells") ? show_value(c.at("cells")) : "nothing"));
-    }
+    // Checked whole first: every field read below is there, of its type.
     ResultsStore::check_cells(c, where);
     l.cells = c.at("cells").size();
-    if (c.contains("runs")) {
-      const json& r = c.at("runs");
-      if (!r.is_number_unsigned() || r.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)) {
-        throw ConfigError(fmt::format("{}: runs must be an integer in [0, {}], got {}", where, INT_MAX, show_value(r)));
-      }
-      l.runs = r.get<int>();
-    }
+    l.runs = c.at("runs").get<int>();
     for (const auto& cell : c.at("cells")) {
       StoreLayout::CellLabels labels;
-      const auto text = [](const json& o, const char* key) {
-        return o.is_object() && o.contains(key) && o.at(key).is_string() ? o.at(key).get<std::string>() : std::string();
-      };
-      labels.key = text(cell, "key");
-      for (const auto& [part, out] : {std::pair<const char*, std::string*>{"problem", &labels.problem},
-                                      {"noise", &labels.noise},
-                                      {"optimizer", &labels.optimizer}}) {
-        if (cell.is_object() && cell.contains(part)) *out = text(cell.at(part), "label");
-      }
+      labels.key = cell.value("key", std::string());
+      labels.problem = cell.at("problem").at("label").get<std::string>();
+      labels.noise = cell.at("noise").at("label").get<std::string>();
+      labels.optimizer = cell.at("optimizer").at("label").get<std::string>();
       l.labels.push_back(std::move(labels));
     }
   }
